@@ -1,0 +1,84 @@
+// The collision world: the robot's links against the scene (and against each other), on FCL.
+//
+// CollisionModel is immutable (scene BVHs built once and shared by every query and thread);
+// CollisionData is a thread's workspace (its kinematic frames and FCL link objects).
+// FCL stays behind this header so that the rest of the code compiles without it.
+#pragma once
+
+#include "manikin/robot.hpp"
+#include "manikin/scene.hpp"
+
+#include <memory>
+
+namespace manikin {
+
+struct CollisionOptions {
+  bool self_collision = false;  // also check non-adjacent links against each other
+  // Continuous-motion resolution (m): along a motion no point of the robot moves more than
+  // this between two discrete checks, so an obstacle thicker than this cannot be crossed.
+  double resolution = 0.002;
+};
+
+class CollisionModel {
+ public:
+  CollisionModel(Robot robot, Scene scene, CollisionOptions options = {});
+  ~CollisionModel();
+  CollisionModel(const CollisionModel&) = delete;
+  CollisionModel& operator=(const CollisionModel&) = delete;
+
+  const Robot& robot() const { return robot_; }
+  const KinematicModel& kinematics() const { return robot_.model; }
+  const Scene& scene() const { return scene_; }
+  const CollisionOptions& options() const { return options_; }
+  // Per degree of freedom: an upper bound on how far any point of the robot moves per unit of
+  // that joint's motion (m/rad for revolute, 1 for prismatic).
+  const VecX& sweep_radius() const { return sweep_radius_; }
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  Robot robot_;
+  Scene scene_;
+  CollisionOptions options_;
+  VecX sweep_radius_;
+  std::unique_ptr<Impl> impl_;
+};
+
+class CollisionData {
+ public:
+  explicit CollisionData(const CollisionModel& model);
+  ~CollisionData();
+  CollisionData(CollisionData&&) noexcept;
+  CollisionData& operator=(CollisionData&&) noexcept;
+
+  KinematicData kin;            // frames of the last posture checked
+  long long posture_checks = 0; // how many postures were checked (counter for reports)
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// True when the robot at posture q touches the scene (or itself, if asked).
+bool in_collision(const CollisionModel& model, CollisionData& data, const VecX& q);
+
+// Smallest distance between the robot at q and the scene (and itself, if asked), in m;
+// 0 when in contact.
+double min_distance(const CollisionModel& model, CollisionData& data, const VecX& q);
+
+// Number of equal intervals the straight joint-space motion q0 -> q1 is cut into so that no
+// point of the robot moves more than the resolution within one interval.
+int motion_intervals(const CollisionModel& model, const VecX& q0, const VecX& q1);
+
+// Conservative continuous check of the straight joint-space motion q0 -> q1: every posture
+// at the resolution, q1 included, q0 not (it is the caller's current, known-free posture).
+bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX& q0,
+                    const VecX& q1);
+
+// Dense re-check of a whole path (each posture and each segment), for results.
+bool path_is_free(const CollisionModel& model, CollisionData& data, const std::vector<VecX>& path);
+
+}  // namespace manikin

@@ -1,0 +1,23 @@
+// Writing results: result.json, trajectory.csv, all files written atomically.
+#pragma once
+
+#include "manikin/scenario.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace manikin {
+
+nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result);
+std::string trajectory_csv(const Scenario& scenario, const PlanResult& result);
+
+// Writes `content` to `path` through a temporary file in the same folder and a rename, so a
+// reader never sees half a file. Throws std::runtime_error naming the path on failure.
+void write_file_atomic(const std::string& path, const std::string& content);
+
+// Exit status of `manikin plan` for a result: 0 reached, 3 stalled, 4 iteration limit
+// (2 is reserved for bad input, 1 for internal errors).
+int exit_status(PlanStatus status);
+
+}  // namespace manikin

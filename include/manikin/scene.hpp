@@ -1,0 +1,41 @@
+// The environment: obstacles and targets, plain data in SI units.
+#pragma once
+
+#include "manikin/core.hpp"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace manikin {
+
+struct Obstacle {
+  enum class Kind { box, sphere, mesh };
+  std::string name;
+  Kind kind = Kind::box;
+  Pose pose = Pose::Identity();        // box: centre and axes; sphere: centre; mesh: placement
+  Vec3 size = Vec3::Zero();            // box full sizes
+  double radius = 0.0;                 // sphere
+  std::vector<Vec3> vertices;          // mesh, in the obstacle's own frame
+  std::vector<std::array<int, 3>> triangles;
+};
+
+Obstacle make_box(std::string name, const Vec3& center, const Vec3& size,
+                  const Mat3& rotation = Mat3::Identity());
+Obstacle make_sphere(std::string name, const Vec3& center, double radius);
+// A triangle extruded into a solid prism of the given thickness along its normal, centred on
+// the triangle's plane (a planar scene's triangle with z = 0 becomes a prism along z).
+Obstacle make_triangle_prism(std::string name, const Vec3& a, const Vec3& b, const Vec3& c,
+                             double thickness);
+Obstacle make_mesh(std::string name, std::vector<Vec3> vertices,
+                   std::vector<std::array<int, 3>> triangles, const Pose& pose = Pose::Identity());
+
+// The obstacle's surface as triangles in world coordinates (for pictures and meshes' BVHs).
+void obstacle_triangles(const Obstacle& o, std::vector<Vec3>& vertices,
+                        std::vector<std::array<int, 3>>& triangles);
+
+struct Scene {
+  std::vector<Obstacle> obstacles;
+};
+
+}  // namespace manikin

@@ -1,0 +1,168 @@
+#include "manikin/kinematics.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <set>
+#include <stdexcept>
+
+namespace manikin {
+
+KinematicModel::KinematicModel(std::vector<MdhJoint> joints, Pose base, int end_effector)
+    : joints_(std::move(joints)), base_(base), base_frame_(Frame::from_pose(base)) {
+  const int n = static_cast<int>(joints_.size());
+  if (n == 0) throw std::invalid_argument("an MDH table needs at least one row");
+  std::set<std::string> names;
+  frame_dof_.assign(n, -1);
+  for (int j = 0; j < n; ++j) {
+    MdhJoint& J = joints_[j];
+    const std::string row = "MDH row " + std::to_string(j + 1);
+    if (J.name.empty()) J.name = "j" + std::to_string(j + 1);
+    if (!names.insert(J.name).second)
+      throw std::invalid_argument(row + ": joint name '" + J.name + "' is used twice");
+    if (J.antecedent < -1 || J.antecedent >= j)
+      throw std::invalid_argument(row + ": antecedent must be a row above it or the base (got " +
+                                  std::to_string(J.antecedent + 1) + ")");
+    for (double v : {J.alpha, J.d, J.theta, J.r})
+      if (!std::isfinite(v)) throw std::invalid_argument(row + ": parameters must be finite");
+    if (J.type != JointType::fixed) {
+      if (!(J.lower <= J.upper))
+        throw std::invalid_argument(row + ": lower limit must not exceed the upper limit");
+      frame_dof_[j] = static_cast<int>(dof_frame_.size());
+      dof_frame_.push_back(j);
+    }
+    rows_.push_back(Row{std::cos(J.alpha), std::sin(J.alpha), J.d, J.theta, J.r, J.antecedent,
+                        frame_dof_[j], J.type});
+  }
+  // Exact zeros for the common right angles, so that tables give clean frames.
+  for (Row& r : rows_) {
+    if (std::abs(r.ca) < 1e-15) r.ca = 0.0;
+    if (std::abs(r.sa) < 1e-15) r.sa = 0.0;
+  }
+  lower_.resize(num_dof());
+  upper_.resize(num_dof());
+  for (int k = 0; k < num_dof(); ++k) {
+    lower_[k] = joints_[dof_frame_[k]].lower;
+    upper_[k] = joints_[dof_frame_[k]].upper;
+  }
+  end_effector_ = end_effector < 0 ? n - 1 : end_effector;
+  if (end_effector_ >= n) throw std::invalid_argument("end-effector frame out of range");
+}
+
+int KinematicModel::frame_index(const std::string& name) const {
+  for (int j = 0; j < num_frames(); ++j)
+    if (joints_[j].name == name) return j;
+  return -1;
+}
+
+bool KinematicModel::within_limits(const VecX& q) const {
+  if (q.size() != num_dof()) return false;
+  for (int k = 0; k < num_dof(); ++k)
+    if (!(q[k] >= lower_[k] && q[k] <= upper_[k])) return false;
+  return true;
+}
+
+bool KinematicModel::is_ancestor(int ancestor, int frame) const {
+  for (int f = frame; f >= 0; f = joints_[f].antecedent)
+    if (f == ancestor) return true;
+  return false;
+}
+
+double KinematicModel::offset_length(int frame) const {
+  const MdhJoint& J = joints_[frame];
+  return std::hypot(J.d, J.r);
+}
+
+KinematicData::KinematicData(const KinematicModel& model)
+    : frames(model.num_frames()), cos_theta(model.num_frames()), sin_theta(model.num_frames()) {}
+
+// ---- batched sine and cosine -------------------------------------------------------------
+// Range reduction by pi/2 in three parts (Cody and Waite), then the minimax polynomials of
+// fdlibm's __kernel_sin/__kernel_cos (Sun Microsystems, 1993) on [-pi/4, pi/4]. The loop is
+// branch-free so that the compiler can vectorise it.
+namespace {
+constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
+constexpr double kPio2_2 = 6.07710050630396597660e-11;   // next 33 bits
+constexpr double kPio2_3 = 2.02226624879595063154e-21;   // pi/2 - kPio2_1 - kPio2_2
+constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                 S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                 S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                 C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                 C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+constexpr double kRoundMagic = 6755399441055744.0;  // 1.5 * 2^52: x + magic rounds to integer
+}  // namespace
+
+void sincos_batch(const double* x, double* s, double* c, int n) {
+  for (int i = 0; i < n; ++i) {
+    const double xi = x[i];
+    const double kd = (xi * kTwoOverPi + kRoundMagic) - kRoundMagic;
+    const double r = ((xi - kd * kPio2_1) - kd * kPio2_2) - kd * kPio2_3;
+    const double z = r * r;
+    const double sr = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
+    const double cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const auto k = static_cast<std::int64_t>(kd);
+    const bool swap = (k & 1) != 0;
+    const double sin_abs = swap ? cr : sr;
+    const double cos_abs = swap ? sr : cr;
+    s[i] = (k & 2) ? -sin_abs : sin_abs;
+    c[i] = ((k + 1) & 2) ? -cos_abs : cos_abs;
+  }
+}
+
+void forward_kinematics(const KinematicModel& model, KinematicData& data, const VecX& q) {
+  const auto& rows = model.rows();
+  const int n = static_cast<int>(rows.size());
+  double* th = data.cos_theta.data();  // holds theta first, then cos(theta) (in place)
+  for (int j = 0; j < n; ++j) {
+    const auto& row = rows[j];
+    th[j] = row.theta + (row.type == JointType::revolute ? q[row.dof] : 0.0);
+  }
+  sincos_batch(th, data.sin_theta.data(), th, n);
+  const Frame& base = model.base_frame();
+  for (int j = 0; j < n; ++j) {
+    const auto& row = rows[j];
+    const Frame& P = row.antecedent < 0 ? base : data.frames[row.antecedent];
+    const double ct = th[j], st = data.sin_theta[j];
+    const double r = row.r + (row.type == JointType::prismatic ? q[row.dof] : 0.0);
+    Frame& F = data.frames[j];
+    // T = Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r), composed column by column.
+    const Vec3 u = P.R.col(1) * row.ca + P.R.col(2) * row.sa;
+    const Vec3 v = P.R.col(2) * row.ca - P.R.col(1) * row.sa;
+    F.R.col(0) = ct * P.R.col(0) + st * u;
+    F.R.col(1) = ct * u - st * P.R.col(0);
+    F.R.col(2) = v;
+    F.p = P.p + row.d * P.R.col(0) + r * v;
+  }
+}
+
+void frame_jacobian(const KinematicModel& model, const KinematicData& data, int frame,
+                    Eigen::Ref<MatX> J, const Vec3& point_in_frame) {
+  J.setZero();
+  const Vec3 point = data.frames[frame].apply(point_in_frame);
+  for (int f = frame; f >= 0; f = model.joint(f).antecedent) {
+    const int dof = model.dof_of_frame(f);
+    if (dof < 0) continue;
+    const Vec3 z = data.frames[f].R.col(2);
+    if (model.joint(f).type == JointType::revolute) {
+      J.block<3, 1>(0, dof) = z.cross(point - data.frames[f].p);
+      J.block<3, 1>(3, dof) = z;
+    } else {
+      J.block<3, 1>(0, dof) = z;
+    }
+  }
+}
+
+Pose mdh_transform(const MdhJoint& joint, double q) {
+  const double theta = joint.theta + (joint.type == JointType::revolute ? q : 0.0);
+  const double r = joint.r + (joint.type == JointType::prismatic ? q : 0.0);
+  Pose T = Pose::Identity();
+  T.rotate(Eigen::AngleAxisd(joint.alpha, Vec3::UnitX()));
+  T.translate(Vec3(joint.d, 0, 0));
+  T.rotate(Eigen::AngleAxisd(theta, Vec3::UnitZ()));
+  T.translate(Vec3(0, 0, r));
+  return T;
+}
+
+}  // namespace manikin
