@@ -39,6 +39,10 @@ add_executable(manikin_cli apps/manikin/main.cpp)
 set_target_properties(manikin_cli PROPERTIES OUTPUT_NAME manikin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(manikin_cli PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin_cli PRIVATE manikin CLI11::CLI11)
+target_compile_definitions(manikin_cli PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}")
+
+# The scenario reader's libFuzzer target (clang only; see fuzz/CMakeLists.txt).
+add_subdirectory(fuzz)
 
 if(MANIKIN_BUILD_TESTS)
   enable_testing()

@@ -94,7 +94,8 @@ struct PlanResult {
   std::vector<VecX> path;        // postures, first = start
   std::vector<Vec3> end_effector;
   bool collision_free = false;   // dense re-check of the whole path
-  double elapsed_ms = 0.0;
+  double elapsed_ms = 0.0;       // planning time (the dense re-check is not included)
+  double verify_ms = 0.0;        // time of the dense re-check in finish_result
   long long posture_checks = 0;
 };
 

@@ -10,6 +10,9 @@
 namespace manikin {
 
 nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result);
+// JSON text for a person and a program: one key per line, short lists of numbers (postures,
+// points) on one line, longer lists one item per line.
+std::string format_json(const nlohmann::json& j);
 std::string trajectory_csv(const Scenario& scenario, const PlanResult& result);
 
 // Writes `content` to `path` through a temporary file in the same folder and a rename, so a

@@ -18,6 +18,9 @@ struct Obstacle {
   double radius = 0.0;                 // sphere
   std::vector<Vec3> vertices;          // mesh, in the obstacle's own frame
   std::vector<std::array<int, 3>> triangles;
+  // A mesh known to bound a convex solid (triangle prisms): collides as one convex polytope,
+  // which is much cheaper than a triangle BVH.
+  bool convex = false;
 };
 
 Obstacle make_box(std::string name, const Vec3& center, const Vec3& size,

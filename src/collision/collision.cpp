@@ -16,10 +16,20 @@ struct CollisionModel::Impl {
   std::vector<Geometry> link_geometry;
   std::vector<Frame> link_offset;   // pose of the FCL shape in its link's frame
   std::vector<std::pair<int, int>> self_pairs;
+  // link_sweep(i, k): bound on how far any point of link i moves per unit motion of dof k.
+  MatX link_sweep;
 };
 
 struct CollisionData::Impl {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> links;
+  // Per-link (then per self pair) clearance lower bounds of the last clearance evaluation.
+  VecX clearance;
+  // The clearances at one posture, kept so that the several candidate motions that start
+  // from the same posture (one SOO iteration) evaluate it once.
+  VecX cached_q;
+  VecX cached_clearance;
+  bool cache_valid = false;
+  VecX sweep, q;  // scratch
 };
 
 namespace {
@@ -36,6 +46,12 @@ Geometry scene_geometry(const Obstacle& o) {
     case Obstacle::Kind::box: return std::make_shared<fcl::Boxd>(o.size);
     case Obstacle::Kind::sphere: return std::make_shared<fcl::Sphered>(o.radius);
     case Obstacle::Kind::mesh: {
+      if (o.convex) {
+        auto verts = std::make_shared<std::vector<fcl::Vector3d>>(o.vertices.begin(), o.vertices.end());
+        auto faces = std::make_shared<std::vector<int>>();
+        for (const auto& t : o.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+        return std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
+      }
       auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
       std::vector<fcl::Triangle> tris;
       tris.reserve(o.triangles.size());
@@ -95,6 +111,7 @@ void place_links(const CollisionModel& model, CollisionData& data) {
 bool pair_collides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   if (!a.getAABB().overlap(b.getAABB())) return false;
   fcl::CollisionRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: faster than libccd here
   fcl::CollisionResultd result;
   return fcl::collide(&a, &b, request, result) > 0;
 }
@@ -116,22 +133,27 @@ bool frames_collide(const CollisionModel& model, CollisionData& data) {
 // Exact distance of two objects; 0 when they touch.
 double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   fcl::DistanceRequestd request;
+  request.gjk_solver_type = fcl::GST_INDEP;
   fcl::DistanceResultd result;
   const double d = fcl::distance(&a, &b, request, result);
   if (d <= 1e-12) return 0.0;
   return d;
 }
 
-// A lower bound on the robot's clearance at the frames of data.kin: exact distances where
-// bounding boxes overlap, bounding-box gaps elsewhere; 0 on contact. With `exact`, the true
-// smallest distance.
+// Lower bounds on each link's clearance (and each self pair's) at the frames of data.kin, into
+// data.impl().clearance: exact FCL distances where bounding boxes overlap, bounding-box gaps
+// elsewhere (a gap never exceeds the true distance). With `exact`, true distances throughout.
+// Returns the smallest; 0 means contact.
 double frames_clearance(const CollisionModel& model, CollisionData& data, bool exact) {
   place_links(model, data);
   ++data.posture_checks;
   const auto& M = model.impl();
-  const auto& links = data.impl().links;
-  double best = std::numeric_limits<double>::infinity();
-  auto visit = [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+  auto& D = data.impl();
+  const auto& links = D.links;
+  const int nl = static_cast<int>(links.size());
+  const bool self = model.options().self_collision;
+  D.clearance.resize(nl + (self ? static_cast<int>(M.self_pairs.size()) : 0));
+  auto visit = [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, double& best) {
     const double gap = aabb_gap(a.getAABB(), b.getAABB());
     if (gap >= best) return;
     if (gap > 0.0 && !exact) {
@@ -140,17 +162,24 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
     }
     best = std::min(best, pair_distance(a, b));
   };
-  for (const auto& link : links)
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < nl; ++i) {
+    double best = std::numeric_limits<double>::infinity();
     for (const auto& obj : M.scene_objects) {
-      visit(*link, *obj);
-      if (best <= 0.0) return 0.0;
+      visit(*links[i], *obj, best);
+      if (best <= 0.0) break;
     }
-  if (model.options().self_collision)
-    for (const auto& [a, b] : M.self_pairs) {
-      visit(*links[a], *links[b]);
-      if (best <= 0.0) return 0.0;
+    D.clearance[i] = best;
+    smallest = std::min(smallest, best);
+  }
+  if (self)
+    for (size_t p = 0; p < M.self_pairs.size(); ++p) {
+      double best = std::numeric_limits<double>::infinity();
+      visit(*links[M.self_pairs[p].first], *links[M.self_pairs[p].second], best);
+      D.clearance[nl + static_cast<long>(p)] = best;
+      smallest = std::min(smallest, best);
     }
-  return best;
+  return std::max(0.0, smallest);
 }
 
 }  // namespace
@@ -205,12 +234,32 @@ CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions option
     }
     sweep_radius_[k] = r;
   }
+  impl_->link_sweep = MatX::Zero(static_cast<long>(robot_.links.size()), m.num_dof());
+  for (size_t i = 0; i < robot_.links.size(); ++i) {
+    const LinkShape& s = robot_.links[i];
+    for (int k = 0; k < m.num_dof(); ++k) {
+      const int f = m.frame_of_dof(k);
+      if (!m.is_ancestor(f, s.frame)) continue;
+      if (m.joint(f).type == JointType::prismatic) {
+        impl_->link_sweep(static_cast<long>(i), k) = 1.0;
+        continue;
+      }
+      double chain = 0.0;
+      for (int g = s.frame; g != f; g = m.joint(g).antecedent) {
+        chain += m.offset_length(g);
+        if (m.joint(g).type == JointType::prismatic)
+          chain += std::max(std::abs(m.joint(g).lower), std::abs(m.joint(g).upper));
+      }
+      impl_->link_sweep(static_cast<long>(i), k) = chain + s.extent();
+    }
+  }
 }
 
 CollisionModel::~CollisionModel() = default;
 
 CollisionData::CollisionData(const CollisionModel& model)
     : kin(model.kinematics()), impl_(std::make_unique<Impl>()) {
+  impl_->sweep.resize(static_cast<long>(model.robot().links.size()));
   for (const auto& g : model.impl().link_geometry)
     impl_->links.push_back(std::make_unique<fcl::CollisionObjectd>(g, fcl::Transform3d::Identity()));
 }
@@ -229,8 +278,11 @@ double min_distance(const CollisionModel& model, CollisionData& data, const VecX
 }
 
 namespace {
+// Bound on how far any point of the robot moves along the straight motion q0 -> q1.
 double sweep_bound(const CollisionModel& model, const VecX& q0, const VecX& q1) {
-  return (q1 - q0).cwiseAbs().dot(model.sweep_radius());
+  const MatX& L = model.impl().link_sweep;
+  if (L.rows() == 0) return 0.0;
+  return (L * (q1 - q0).cwiseAbs()).maxCoeff();
 }
 }  // namespace
 
@@ -239,35 +291,56 @@ int motion_intervals(const CollisionModel& model, const VecX& q0, const VecX& q1
   return std::max(1, static_cast<int>(std::ceil(total / model.options().resolution)));
 }
 
-// Conservative advancement: at each checked posture the clearance c (a lower bound) says no
-// contact can happen while no point moves more than c, so the next check is max(c, resolution)
-// further on. Between two checks no point moves more than the resolution or the last
-// clearance, whichever is larger; far from obstacles one check covers the whole step.
+// Conservative advancement, link by link: at a checked posture link i has clearance c_i (a
+// lower bound), and along the motion no point of link i moves more than D_i per unit of the
+// motion's parameter s (D = link sweep bounds times |q1 - q0|). No contact can happen before s
+// has advanced by min_i 0.9 c_i / D_i (self pairs: c / (D_a + D_b)), so the next check is that
+// far on, or one resolution of the fastest link, whichever is further. Between two checks no
+// point moves more than the resolution unless the clearances prove the span free; far from
+// obstacles one check covers the whole step.
 bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX& q0,
                     const VecX& q1) {
   constexpr double kSafety = 0.9;  // margin on the clearance for the distance solver's tolerance
-  const double total = sweep_bound(model, q0, q1);
+  const auto& M = model.impl();
+  auto& D = data.impl();
   const KinematicModel& km = model.kinematics();
-  if (total <= 0.0) return !in_collision(model, data, q1);
-  const double res = model.options().resolution;
+  D.sweep.noalias() = M.link_sweep * (q1 - q0).cwiseAbs();
+  const int nl = static_cast<int>(D.sweep.size());
+  const double fastest = nl ? D.sweep.maxCoeff() : 0.0;
+  if (fastest <= 0.0) return !in_collision(model, data, q1);
+  const double res_step = model.options().resolution / fastest;  // in units of s
+  const bool self = model.options().self_collision;
   double s = 0.0;
-  // Scratch posture without allocating in the common case (q sizes are small).
-  thread_local VecX q;
-  q.resize(q0.size());
+  D.q.resize(q0.size());
   for (;;) {
-    q = q0 + s * (q1 - q0);
-    forward_kinematics(km, data.kin, q);
-    const double c = frames_clearance(model, data, false);
-    if (c <= 0.0) {
-      // The bound says contact; confirm with the exact test (bounds of overlapping boxes are
+    const VecX* clear = nullptr;
+    if (s == 0.0 && D.cache_valid && D.cached_q.size() == q0.size() && D.cached_q == q0) {
+      clear = &D.cached_clearance;
+    } else {
+      D.q = q0 + s * (q1 - q0);
+      forward_kinematics(km, data.kin, D.q);
+      const double c = frames_clearance(model, data, false);
+      // The bound says contact: confirm with the exact test (bounds of overlapping boxes are
       // exact distances, so this only differs by the solver's tolerance).
-      if (frames_collide(model, data)) return false;
+      if (c <= 0.0 && frames_collide(model, data)) return false;
+      if (s == 0.0) {
+        D.cached_q = q0;
+        D.cached_clearance = D.clearance;
+        D.cache_valid = true;
+      }
+      clear = &D.clearance;
     }
     if (s >= 1.0) return true;
-    const double remaining = (1.0 - s) * total;
-    const double advance = std::max(kSafety * c, res);
-    if (kSafety * c >= remaining) return true;
-    s = std::min(1.0, s + advance / total);
+    double safe = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < nl; ++i)
+      if (D.sweep[i] > 0.0) safe = std::min(safe, kSafety * (*clear)[i] / D.sweep[i]);
+    if (self)
+      for (size_t p = 0; p < M.self_pairs.size(); ++p) {
+        const double v = D.sweep[M.self_pairs[p].first] + D.sweep[M.self_pairs[p].second];
+        if (v > 0.0) safe = std::min(safe, kSafety * (*clear)[nl + static_cast<long>(p)] / v);
+      }
+    if (s + safe >= 1.0) return true;
+    s = std::min(1.0, s + std::max(safe, res_step));
   }
 }
 

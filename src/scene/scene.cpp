@@ -39,7 +39,9 @@ Obstacle make_triangle_prism(std::string name, const Vec3& a, const Vec3& b, con
   // Outward normals: the -h face is seen from -n, so it is wound a, c, b.
   std::vector<std::array<int, 3>> t = {{0, 2, 1}, {3, 4, 5}, {0, 1, 4}, {0, 4, 3},
                                        {1, 2, 5}, {1, 5, 4}, {2, 0, 3}, {2, 3, 5}};
-  return make_mesh(std::move(name), std::move(v), std::move(t));
+  Obstacle o = make_mesh(std::move(name), std::move(v), std::move(t));
+  o.convex = true;
+  return o;
 }
 
 Obstacle make_mesh(std::string name, std::vector<Vec3> vertices,

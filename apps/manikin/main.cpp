@@ -1,0 +1,283 @@
+// The command-line program: a thin shell over the library.
+//
+//   manikin plan FILE [--step X] [--planner soo|soo-auto|rrtconnect] [--out DIR] [--json]
+//                     [--intervene "{on_stall: 1, set_step: 0.06 rad}"]...
+//   manikin pose FILE [--q v1,v2,...] [--json]
+//   manikin --version
+//
+// Exit status: 0 reached (or a successful pose), 3 stalled, 4 iteration limit, 2 bad input
+// (nothing is written), 1 internal error.
+#include "manikin/render.hpp"
+#include "manikin/result.hpp"
+#include "manikin/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#ifndef MANIKIN_VERSION
+#define MANIKIN_VERSION "0.1.0"
+#endif
+
+namespace fs = std::filesystem;
+using namespace manikin;
+
+namespace {
+
+double length_factor(const Scenario& s) { return s.length_unit == "mm" ? 0.001 : s.length_unit == "cm" ? 0.01 : 1.0; }
+double angle_factor(const Scenario& s) { return s.angle_unit == "deg" ? pi / 180.0 : 1.0; }
+
+std::string num(double v, int precision = 3) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << v;
+  return os.str();
+}
+
+// ---- manikin plan ------------------------------------------------------------------------
+
+struct PlanArgs {
+  std::string file, step, planner, out;
+  std::vector<std::string> intervene;
+  bool json = false;
+};
+
+int run_plan(const PlanArgs& a) {
+  // Everything is read and checked before anything is written.
+  Scenario s = load_scenario(a.file);
+  if (!a.step.empty()) {
+    double step = 0.0;
+    try {
+      step = parse_quantity(a.step, 1.0, true);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--step: " + std::string(e.what()));
+    }
+    if (!(step > 0.0)) throw InputError("--step must be positive, got '" + a.step + "'");
+    s.soo.step = step;
+  }
+  for (const std::string& text : a.intervene) s.interventions.push_back(parse_intervention(s, text, "--intervene"));
+  const std::string planner = a.planner.empty() ? s.planner : a.planner;
+  const fs::path dir = a.out.empty() ? fs::path("out") / s.name : fs::path(a.out);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError("--out: '" + dir.string() + "' exists and is not a folder");
+
+  CollisionModel world(s.robot, s.scene, s.collision);
+  check_scenario_world(s, world);
+  const PlanResult result = plan_scenario(s, world, planner);
+
+  PlanProblem problem;
+  problem.world = &world;
+  problem.start = s.start;
+  problem.target = s.target;
+  problem.tolerance = s.tolerance;
+  SvgOptions svg_options;
+  svg_options.title = s.name + " (" + result.planner + ")";
+  const nlohmann::json json = result_to_json(s, result);
+  const std::string json_text = format_json(json);
+  const std::string csv = trajectory_csv(s, result);
+  const std::string svg = render_svg(world, problem, result, svg_options);
+
+  try {
+    fs::create_directories(dir);
+    write_file_atomic((dir / "result.json").string(), json_text);
+    write_file_atomic((dir / "trajectory.csv").string(), csv);
+    write_file_atomic((dir / "path.svg").string(), svg);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+
+  if (a.json) {
+    std::cout << json_text;
+  } else {
+    std::string where = dir.string();
+    if (where.empty() || where.back() != '/') where += '/';
+    const std::string status = result.status == PlanStatus::reached   ? "reached"
+                               : result.status == PlanStatus::stalled ? "stalled"
+                                                                      : "hit the iteration limit";
+    std::cout << s.name << ": " << status << " after " << result.iterations << " iterations at "
+              << num(result.final_distance / length_factor(s)) << " " << s.length_unit << " from the target ("
+              << result.stalls.size() << (result.stalls.size() == 1 ? " stall" : " stalls") << "), ";
+    if (result.step > 0.0) std::cout << "step " << num(result.step) << " rad, ";
+    std::cout << num(result.elapsed_ms) << " ms, " << (result.collision_free ? "collision-free" : "NOT collision-free")
+              << " -> " << where << "\n";
+  }
+  return exit_status(result.status);
+}
+
+// ---- manikin pose ------------------------------------------------------------------------
+
+struct PoseArgs {
+  std::string file, q;
+  bool json = false;
+};
+
+VecX parse_posture_option(const Scenario& s, const std::string& text) {
+  const KinematicModel& model = s.robot.model;
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : text) {
+    if (c == ',') {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  const int dof = model.num_dof();
+  if (static_cast<int>(parts.size()) != dof)
+    throw InputError("--q has " + std::to_string(parts.size()) + (parts.size() == 1 ? " value" : " values") +
+                     " but the robot has " + std::to_string(dof) + " joints (give them as v1,v2,...)");
+  VecX q(dof);
+  for (int k = 0; k < dof; ++k) {
+    const bool revolute = model.joint(model.frame_of_dof(k)).type == JointType::revolute;
+    try {
+      q[k] = parse_quantity(parts[static_cast<size_t>(k)], revolute ? angle_factor(s) : length_factor(s), revolute);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--q: value " + std::to_string(k + 1) + " '" + parts[static_cast<size_t>(k)] + "': " + e.what());
+    }
+  }
+  return q;
+}
+
+nlohmann::json pose_json(const Frame& f) {
+  nlohmann::json rows = nlohmann::json::array();
+  const Pose T = f.to_pose();
+  for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+  return rows;
+}
+
+void print_pose(std::ostream& os, const Frame& f, double lf) {
+  const Pose T = f.to_pose();
+  char line[160];
+  for (int r = 0; r < 4; ++r) {
+    const double t = r < 3 ? T(r, 3) / lf : 1.0;
+    std::snprintf(line, sizeof line, "  [%10.6f %10.6f %10.6f %12.6f ]\n", T(r, 0), T(r, 1), T(r, 2), t);
+    os << line;
+  }
+}
+
+std::string type_name(JointType t) {
+  return t == JointType::revolute ? "revolute" : t == JointType::prismatic ? "prismatic" : "fixed";
+}
+
+int run_pose(const PoseArgs& a) {
+  const Scenario s = load_scenario(a.file);
+  const KinematicModel& model = s.robot.model;
+  const VecX q = a.q.empty() ? s.start : parse_posture_option(s, a.q);
+  if (!model.within_limits(q)) std::cerr << "warning: the posture is outside the joint limits\n";
+  KinematicData data(model);
+  forward_kinematics(model, data, q);
+  const int ee = model.end_effector();
+  const Frame base = Frame::from_pose(model.base());
+
+  if (a.json) {
+    nlohmann::json j;
+    j["scenario"] = s.name;
+    j["robot"] = s.robot.name;
+    j["units"] = "SI: m, rad";
+    nlohmann::json qj = nlohmann::json::array();
+    for (int k = 0; k < q.size(); ++k) qj.push_back(q[k]);
+    j["q"] = qj;
+    nlohmann::json frames = nlohmann::json::array();
+    frames.push_back({{"j", 0}, {"name", "base"}, {"type", "base"}, {"pose", pose_json(base)}});
+    for (int i = 0; i < model.num_frames(); ++i) {
+      const MdhJoint& J = model.joint(i);
+      frames.push_back({{"j", i + 1},
+                        {"name", J.name},
+                        {"type", type_name(J.type)},
+                        {"antecedent", J.antecedent + 1},
+                        {"pose", pose_json(data.frames[static_cast<size_t>(i)])}});
+    }
+    j["frames"] = frames;
+    const Frame& fe = data.frames[static_cast<size_t>(ee)];
+    j["end_effector"] = {{"j", ee + 1},
+                         {"name", model.joint(ee).name},
+                         {"pose", pose_json(fe)},
+                         {"position", {fe.p.x(), fe.p.y(), fe.p.z()}}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+
+  const double lf = length_factor(s);
+  std::ostream& os = std::cout;
+  os << s.name << ": robot " << s.robot.name << ", " << model.num_dof() << " joints, q = [";
+  for (int k = 0; k < q.size(); ++k) {
+    const bool revolute = model.joint(model.frame_of_dof(k)).type == JointType::revolute;
+    os << (k ? ", " : "") << num(q[k] / (revolute ? angle_factor(s) : lf), 6) << " "
+       << (revolute ? s.angle_unit : s.length_unit);
+  }
+  os << "]\n";
+  os << "world pose of each frame as a 4x4 matrix; translations in " << s.length_unit
+     << " (the file's length unit)\n";
+  os << "frame 0 'base'\n";
+  print_pose(os, base, lf);
+  for (int i = 0; i < model.num_frames(); ++i) {
+    const MdhJoint& J = model.joint(i);
+    os << "frame " << i + 1 << " '" << J.name << "' (" << type_name(J.type) << ", antecedent " << J.antecedent + 1
+       << ")\n";
+    print_pose(os, data.frames[static_cast<size_t>(i)], lf);
+  }
+  const Frame& fe = data.frames[static_cast<size_t>(ee)];
+  os << "end effector: frame " << ee + 1 << " '" << model.joint(ee).name << "'\n";
+  print_pose(os, fe, lf);
+  char line[160];
+  std::snprintf(line, sizeof line, "end effector position: %.6f %.6f %.6f %s\n", fe.p.x() / lf, fe.p.y() / lf,
+                fe.p.z() / lf, s.length_unit.c_str());
+  os << line;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"manikin: plans a robot's or a virtual human's reach in a scene and checks it"};
+  app.set_version_flag("--version", std::string("manikin ") + MANIKIN_VERSION);
+  app.require_subcommand(1);
+
+  PlanArgs plan_args;
+  CLI::App* plan = app.add_subcommand("plan", "plan the motion of a scenario and write result.json, "
+                                              "trajectory.csv and path.svg");
+  plan->add_option("FILE", plan_args.file, "scenario file (YAML)")->required();
+  plan->add_option("--step", plan_args.step,
+                   "SOO step: a number in rad, or with a unit (\"5 deg\", \"0.08 rad\")");
+  plan->add_option("--planner", plan_args.planner, "planner: soo, soo-auto or rrtconnect")
+      ->check(CLI::IsMember({"soo", "soo-auto", "rrtconnect"}));
+  plan->add_option("--out", plan_args.out, "output folder (default out/<scenario name>)");
+  plan->add_option("--intervene", plan_args.intervene,
+                   "scripted intervention, as in the scenario's 'interventions' list: "
+                   "\"{on_stall: 1, set_step: 0.06 rad}\" (repeatable)");
+  plan->add_flag("--json", plan_args.json, "print result.json instead of the summary line");
+
+  PoseArgs pose_args;
+  CLI::App* pose = app.add_subcommand("pose", "print the 4x4 pose of every frame and of the end effector");
+  pose->add_option("FILE", pose_args.file, "scenario file (YAML)")->required();
+  pose->add_option("--q", pose_args.q,
+                   "posture v1,v2,... in the file's angle unit (length unit for prismatic joints); "
+                   "default: the scenario's start");
+  pose->add_flag("--json", pose_args.json, "print JSON in SI units (m, rad)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*plan) return run_plan(plan_args);
+    if (*pose) return run_pose(pose_args);
+  } catch (const InputError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "manikin: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,445 @@
+// The planner comparison: SOO, SOO with the automatic escape, and OMPL RRT-Connect on every
+// example scene, N runs each, through the same library call the CLI uses (plan_scenario), with
+// the same collision world and continuous-motion resolution; every path re-checked densely.
+//
+//   build/bin/compare_planners [FILE.yaml ...] [--runs 20] [--out docs/planner-comparison.md]
+//
+// Without files it takes every examples/**/*.yaml under the source tree. It prints the tables
+// and writes them as Markdown to --out and as CSV next to it (same name, .csv), atomically.
+//
+// Per scene and planner:
+//   soo         the scenario's SOO settings, scripted interventions removed (deterministic: the
+//               N runs only time it);
+//   soo-auto    SOO with the automatic escape advisor and nothing scripted, escape seed varied;
+//   rrtconnect  OMPL RRT-Connect with path simplification, seed varied.
+// Columns: success (reached the target and the path passed the planner's own dense re-check),
+// median and max of the planner's elapsed_ms (which includes that re-check) and the median of
+// the time without it, medians over the successful runs of the joint-space path length (sum of
+// |dq|, rad) and of the end-effector path length (cm, measured along the densely interpolated
+// joint-space path, so that long straight joint segments count the curve the hand draws), and
+// re-check failures: reported collision-free but failing path_is_free at half the resolution.
+#include "manikin/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <time.h>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef MANIKIN_SOURCE_DIR
+#define MANIKIN_SOURCE_DIR "."
+#endif
+
+namespace fs = std::filesystem;
+using namespace manikin;
+
+namespace {
+
+struct Run {
+  bool reached = false;
+  bool collision_free = false;
+  bool recheck_failed = false;  // reported collision-free, fails at half the resolution
+  double elapsed_ms = 0.0;      // as the planner reports it (dense re-check included)
+  double plan_ms = 0.0;         // without the dense re-check
+  double cpu_ms = 0.0;          // process CPU time of the planner call (robust to a busy machine)
+  double cpu_plan_ms = 0.0;     // the same without the dense re-check
+  double joint_length = 0.0;    // rad
+  double ee_length = 0.0;       // m
+  int stalls = 0;
+};
+
+struct PlannerRow {
+  std::string planner;
+  int runs = 0;
+  int successes = 0;
+  int reached_not_free = 0;     // reached, but the planner's own re-check found a collision
+  int recheck_failures = 0;
+  double median_ms = 0.0, max_ms = 0.0, median_plan_ms = 0.0;
+  double median_cpu_ms = 0.0, median_cpu_plan_ms = 0.0;
+  double median_joint = std::numeric_limits<double>::quiet_NaN();
+  double median_ee_cm = std::numeric_limits<double>::quiet_NaN();
+  double median_stalls = 0.0;
+};
+
+struct SceneReport {
+  std::string label;            // path relative to the source tree
+  std::string name;
+  std::string robot;
+  int dof = 0;
+  double step = 0.0, resolution = 0.0;
+  std::string error;            // when the scene could not be run
+  std::vector<PlannerRow> rows;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of this process (all its threads), ms: on a machine shared with other jobs it
+// counts only what the planner itself computed.
+double cpu_now_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+double joint_path_length(const std::vector<VecX>& path) {
+  double s = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) s += (path[i] - path[i - 1]).norm();
+  return s;
+}
+
+// End-effector path length along the joint-space path, each segment cut as the continuous
+// collision check cuts it (no point moves more than the resolution within a piece).
+double ee_path_length(const CollisionModel& world, const std::vector<VecX>& path) {
+  const KinematicModel& km = world.kinematics();
+  KinematicData kin(km);
+  const int ee = km.end_effector();
+  if (path.empty()) return 0.0;
+  forward_kinematics(km, kin, path.front());
+  Vec3 last = kin.frames[ee].p;
+  double s = 0.0;
+  VecX q;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const int n = motion_intervals(world, path[i - 1], path[i]);
+    for (int k = 1; k <= n; ++k) {
+      q = path[i - 1] + (static_cast<double>(k) / n) * (path[i] - path[i - 1]);
+      forward_kinematics(km, kin, q);
+      s += (kin.frames[ee].p - last).norm();
+      last = kin.frames[ee].p;
+    }
+  }
+  return s;
+}
+
+Run run_once(const Scenario& scenario, const CollisionModel& world, const CollisionModel& fine,
+             const std::string& planner) {
+  Run r;
+  const double c0 = cpu_now_ms();
+  const PlanResult res = plan_scenario(scenario, world, planner);
+  r.cpu_ms = cpu_now_ms() - c0;
+  r.reached = res.status == PlanStatus::reached;
+  r.collision_free = res.collision_free;
+  r.elapsed_ms = res.elapsed_ms;
+  r.stalls = static_cast<int>(res.stalls.size());
+
+  // The share of elapsed_ms spent in the planner's own dense re-check (finish_result).
+  PlanProblem problem;
+  problem.world = &world;
+  problem.start = scenario.start;
+  problem.target = scenario.target;
+  problem.tolerance = scenario.tolerance;
+  PlanResult copy;
+  copy.path = res.path;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c1 = cpu_now_ms();
+  finish_result(problem, copy);
+  r.cpu_plan_ms = std::max(0.0, r.cpu_ms - (cpu_now_ms() - c1));
+  r.plan_ms = std::max(0.0, res.elapsed_ms - ms_since(t0));
+
+  CollisionData data(fine);
+  if (res.collision_free && !path_is_free(fine, data, res.path)) r.recheck_failed = true;
+  r.joint_length = joint_path_length(res.path);
+  r.ee_length = ee_path_length(world, res.path);
+  return r;
+}
+
+PlannerRow summarise(const std::string& planner, const std::vector<Run>& runs) {
+  PlannerRow row;
+  row.planner = planner;
+  row.runs = static_cast<int>(runs.size());
+  std::vector<double> ms, plan_ms, cpu, cpu_plan, joint, ee, stalls;
+  for (const Run& r : runs) {
+    ms.push_back(r.elapsed_ms);
+    plan_ms.push_back(r.plan_ms);
+    cpu.push_back(r.cpu_ms);
+    cpu_plan.push_back(r.cpu_plan_ms);
+    stalls.push_back(r.stalls);
+    row.max_ms = std::max(row.max_ms, r.elapsed_ms);
+    if (r.recheck_failed) ++row.recheck_failures;
+    if (r.reached && !r.collision_free) ++row.reached_not_free;
+    if (r.reached && r.collision_free) {
+      ++row.successes;
+      joint.push_back(r.joint_length);
+      ee.push_back(100.0 * r.ee_length);
+    }
+  }
+  row.median_ms = median(ms);
+  row.median_plan_ms = median(plan_ms);
+  row.median_cpu_ms = median(cpu);
+  row.median_cpu_plan_ms = median(cpu_plan);
+  row.median_joint = median(joint);
+  row.median_ee_cm = median(ee);
+  row.median_stalls = median(stalls);
+  return row;
+}
+
+const PlannerRow* find_row(const SceneReport& s, const std::string& planner) {
+  for (const PlannerRow& r : s.rows)
+    if (r.planner == planner) return &r;
+  return nullptr;
+}
+
+std::string num(double v, int precision = 3) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+// Time with enough digits for sub-millisecond values.
+std::string ms(double v) {
+  if (std::isnan(v)) return "-";
+  return num(v, v < 10 ? 3 : (v < 100 ? 2 : 1));
+}
+
+// "SOO 0.42 ms vs RRT-Connect 3.1 ms (7.4x faster); end-effector path 31.0 cm vs 44.2 cm (0.70)".
+std::string comparison(const SceneReport& s, const std::string& ours, const std::string& label) {
+  const PlannerRow* a = find_row(s, ours);
+  const PlannerRow* b = find_row(s, "rrtconnect");
+  if (!a || !b) return "";
+  if (a->successes == 0 || b->successes == 0)
+    return label + " vs RRT-Connect: not compared (" + label + " " + std::to_string(a->successes) + "/" +
+           std::to_string(a->runs) + ", RRT-Connect " + std::to_string(b->successes) + "/" +
+           std::to_string(b->runs) + " solved)";
+  const double t = b->median_ms / a->median_ms;
+  const double e = a->median_ee_cm / b->median_ee_cm;
+  std::string out = label + " vs RRT-Connect: median time " + ms(a->median_ms) + " vs " + ms(b->median_ms) +
+                    " ms (RRT/" + label + " = " + num(t, 1) + "x, " + (t > 1 ? label + " faster" : "RRT faster") +
+                    "); end-effector path " + num(a->median_ee_cm, 1) + " vs " + num(b->median_ee_cm, 1) +
+                    " cm (" + label + "/RRT = " + num(e, 2) + ", " + (e < 1 ? label + " shorter" : "RRT shorter") + ")";
+  return out;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(colon + 2);
+    }
+  return "unknown CPU";
+}
+
+std::string today() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
+  std::ostringstream o;
+  o << "# Planner comparison\n\n";
+  o << "Written by `build/bin/compare_planners --runs " << runs << "` on " << today() << "; "
+    << cpu_model() << ", " << "compiler " << __VERSION__
+#if defined(__OPTIMIZE__) && defined(NDEBUG)
+    << ", optimised build with assertions off (Release)"
+#elif defined(__OPTIMIZE__)
+    << ", optimised build with assertions on"
+#else
+    << ", UNOPTIMISED build: the times mean nothing"
+#endif
+    << ".\n\n";
+  o << "Each scene's planners share one collision world (its resolution below). `soo`: the scenario's "
+       "SOO step, scripted interventions removed, deterministic; `soo-auto`: SOO with the automatic "
+       "escape advisor only, escape seed varied per run; `rrtconnect`: OMPL RRT-Connect with path "
+       "simplification, seed varied per run. Success: reached the target and the path passed the "
+       "planner's own dense re-check. Times: `elapsed_ms` as the planner reports it (median, max over all "
+       "runs; it includes the dense re-check), and the median without the re-check; CPU ms: the "
+       "process CPU time of the same call, which a busy machine inflates less than wall time. Path lengths: "
+       "medians over the successful runs; joint space as the sum of |dq| (rad), end effector (cm) along "
+       "the densely interpolated path. Re-check failures: paths reported collision-free that fail "
+       "`path_is_free` at half the resolution.\n\n";
+  for (const SceneReport& s : scenes) {
+    o << "## " << s.label << "\n\n";
+    if (!s.error.empty()) {
+      o << "Not run: " << s.error << "\n\n";
+      continue;
+    }
+    o << s.name << ": robot " << s.robot << " (" << s.dof << " DOF), SOO step " << num(s.step, 4)
+      << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm.\n\n";
+    o << "| planner | success | median ms | max ms | median ms w/o re-check | median CPU ms | median CPU ms "
+         "w/o re-check | joint path (rad) | EE path (cm) | median stalls | re-check failures |\n";
+    o << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const PlannerRow& r : s.rows) {
+      o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
+      if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
+      o << " | " << ms(r.median_ms) << " | " << ms(r.max_ms) << " | " << ms(r.median_plan_ms) << " | "
+        << ms(r.median_cpu_ms) << " | " << ms(r.median_cpu_plan_ms) << " | " << num(r.median_joint, 3) << " | " << num(r.median_ee_cm, 1) << " | " << num(r.median_stalls, 1) << " | "
+        << r.recheck_failures << " |\n";
+    }
+    o << "\n";
+    for (const char* p : {"soo", "soo-auto"}) {
+      const std::string line = comparison(s, p, p == std::string("soo") ? "SOO" : "SOO-auto");
+      if (!line.empty()) o << "- " << line << "\n";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string csv(const std::vector<SceneReport>& scenes) {
+  std::ostringstream o;
+  o << "scene,planner,runs,successes,success_rate,median_ms,max_ms,median_ms_without_recheck,"
+       "median_cpu_ms,median_cpu_ms_without_recheck,"
+       "median_joint_path_rad,median_ee_path_cm,median_stalls,reached_with_collision,recheck_failures\n";
+  auto field = [](double v) { return std::isnan(v) ? std::string() : num(v, 6); };
+  for (const SceneReport& s : scenes)
+    for (const PlannerRow& r : s.rows)
+      o << s.label << "," << r.planner << "," << r.runs << "," << r.successes << ","
+        << num(r.runs ? static_cast<double>(r.successes) / r.runs : 0.0, 3) << "," << field(r.median_ms) << ","
+        << field(r.max_ms) << "," << field(r.median_plan_ms) << "," << field(r.median_cpu_ms) << ","
+        << field(r.median_cpu_plan_ms) << "," << field(r.median_joint) << ","
+        << field(r.median_ee_cm) << "," << field(r.median_stalls) << "," << r.reached_not_free << ","
+        << r.recheck_failures << "\n";
+  return o.str();
+}
+
+// Write to a temporary file beside the target, then rename: a reader never sees half a file.
+void write_atomically(const fs::path& path, const std::string& text) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  fs::path tmp = path;
+  tmp += ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+std::vector<fs::path> example_files(const fs::path& root) {
+  std::vector<fs::path> files;
+  const fs::path examples = root / "examples";
+  if (!fs::exists(examples)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(examples))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string relative_label(const fs::path& file, const fs::path& root) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(fs::absolute(file), fs::absolute(root), ec);
+  if (ec || rel.empty() || rel.native().rfind("..", 0) == 0) return file.string();
+  return rel.string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Compare SOO, SOO with automatic escape, and RRT-Connect on scenario files"};
+  std::vector<std::string> files;
+  int runs = 20;
+  std::string out = std::string(MANIKIN_SOURCE_DIR) + "/docs/planner-comparison.md";
+  unsigned seed = 1;
+  bool write = true;
+  app.add_option("files", files, "scenario files (default: every examples/**/*.yaml)");
+  app.add_option("--runs", runs, "runs per planner and scene")->check(CLI::PositiveNumber);
+  app.add_option("--out", out, "Markdown report (a .csv is written next to it)");
+  app.add_option("--seed", seed, "first seed of the randomised planners (run i uses seed + i)");
+  app.add_flag("!--no-write", write, "print only, write no files");
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "print every run to stderr");
+  std::vector<std::string> planners = {"soo", "soo-auto", "rrtconnect"};
+  app.add_option("--planners", planners, "planners to run (comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"soo", "soo-auto", "rrtconnect"}));
+  CLI11_PARSE(app, argc, argv);
+
+  const fs::path root = MANIKIN_SOURCE_DIR;
+  std::vector<fs::path> paths;
+  for (const std::string& f : files) paths.emplace_back(f);
+  if (paths.empty()) paths = example_files(root);
+  if (paths.empty()) {
+    std::cerr << "compare_planners: no scenario files (none given, none under " << (root / "examples") << ")\n";
+    return 2;
+  }
+
+  std::vector<SceneReport> scenes;
+  for (const fs::path& path : paths) {
+    SceneReport report;
+    report.label = relative_label(path, root);
+    std::cerr << report.label << ":";
+    try {
+      Scenario base = load_scenario(path.string());
+      base.interventions.clear();  // no scripted help for any planner
+      report.name = base.name.empty() ? path.stem().string() : base.name;
+      report.robot = base.robot.name;
+      report.dof = base.robot.model.num_dof();
+      report.step = base.soo.step;
+      report.resolution = base.collision.resolution;
+      const CollisionModel world(base.robot, base.scene, base.collision);
+      CollisionOptions half = base.collision;
+      half.resolution *= 0.5;
+      const CollisionModel fine(base.robot, base.scene, half);
+      check_scenario_world(base, world);
+      for (const std::string& planner : planners) {
+        std::cerr << " " << planner << std::flush;
+        std::vector<Run> results;
+        {
+          Scenario s = base;  // one untimed warm-up run (caches, OMPL's first-use set-up)
+          s.escape.seed = s.rrt.seed = seed + 100000u;
+          (void)plan_scenario(s, world, planner);
+        }
+        for (int i = 0; i < runs; ++i) {
+          Scenario s = base;
+          s.escape.seed = seed + static_cast<unsigned>(i);
+          s.rrt.seed = seed + static_cast<unsigned>(i);
+          s.rrt.simplify = true;
+          results.push_back(run_once(s, world, fine, planner));
+          if (verbose) {
+            const Run& r = results.back();
+            std::fprintf(stderr, "\n  %s seed %u: %s%s, %.3f ms (CPU %.3f), joint %.3f rad, EE %.1f cm, %d stalls%s",
+                         planner.c_str(), seed + static_cast<unsigned>(i), r.reached ? "reached" : "not reached",
+                         r.collision_free ? "" : " (path collides)", r.elapsed_ms, r.cpu_ms, r.joint_length,
+                         100.0 * r.ee_length, r.stalls, r.recheck_failed ? ", FAILS the half-resolution re-check" : "");
+          }
+        }
+        report.rows.push_back(summarise(planner, results));
+      }
+    } catch (const std::exception& e) {
+      report.error = e.what();
+      std::cerr << " not run: " << e.what();
+    }
+    std::cerr << "\n";
+    scenes.push_back(std::move(report));
+  }
+
+  const std::string md = markdown(scenes, runs);
+  std::cout << md;
+  if (write) {
+    fs::path md_path = out;
+    fs::path csv_path = md_path;
+    csv_path.replace_extension(".csv");
+    write_atomically(md_path, md);
+    write_atomically(csv_path, csv(scenes));
+    std::cerr << "wrote " << md_path.string() << " and " << csv_path.string() << "\n";
+  }
+  int failures = 0;
+  for (const SceneReport& s : scenes)
+    for (const PlannerRow& r : s.rows) failures += r.recheck_failures + r.reached_not_free;
+  return failures > 0 ? 1 : 0;
+}

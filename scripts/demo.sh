@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The main job: plans the design paper's cases (examples/paper/) with the planners and steps
+# the paper uses, writes each run's result.json, trajectory.csv and path.svg, and a summary
+# page (index.html) that shows the table and every picture.
+set -uo pipefail
+cli=${1:-build/bin/manikin}
+out=${2:-out/demo}
+mkdir -p "$out"
+# label | scenario | extra arguments | expected status
+runs=(
+  "three-arms-a|examples/paper/scara-three-arms-a.yaml||reached"
+  "three-arms-b|examples/paper/scara-three-arms-b.yaml||reached"
+  "three-arms-c|examples/paper/scara-three-arms-c.yaml||reached"
+  "fig11-step-0.08|examples/paper/scara-local-minimum.yaml|--step 0.08|stalled"
+  "fig12-step-0.1|examples/paper/scara-local-minimum.yaml|--step 0.1|reached"
+  "fig11-scripted|examples/paper/scara-local-minimum-scripted.yaml||reached"
+  "fig11-auto|examples/paper/scara-local-minimum.yaml|--planner soo-auto|reached"
+  "fig14-default-step|examples/paper/arm3dof-concave.yaml||stalled"
+  "fig15-step-0.06|examples/paper/arm3dof-concave.yaml|--step 0.06|reached"
+  "fig15-scripted|examples/paper/arm3dof-concave-scripted.yaml||reached"
+  "fig14-auto|examples/paper/arm3dof-concave.yaml|--planner soo-auto|reached"
+  "three-arms-a-auto|examples/paper/scara-three-arms-a.yaml|--planner soo-auto|reached"
+  "fig11-rrtconnect|examples/paper/scara-local-minimum.yaml|--planner rrtconnect|reached"
+  "fig14-rrtconnect|examples/paper/arm3dof-concave.yaml|--planner rrtconnect|reached"
+)
+rows=""
+bad=0
+for r in "${runs[@]}"; do
+  IFS='|' read -r label file args expect <<<"$r"
+  # shellcheck disable=SC2086
+  line=$("$cli" plan "$file" $args --out "$out/$label" 2>&1)
+  code=$?
+  echo "$label: $line"
+  if [ $code -eq 2 ] || [ $code -eq 1 ]; then bad=1; continue; fi
+  status=$(sed -n 's/.*"status": *"\([a-z]*\)".*/\1/p' "$out/$label/result.json" | head -n1)
+  mark="as in the paper"
+  [ "$status" = "$expect" ] || { mark="EXPECTED $expect"; bad=1; }
+  rows+="<tr><td>$label</td><td><code>manikin plan $file $args</code></td><td class=\"$status\">$status</td><td>$mark</td><td><pre>$line</pre></td></tr>"
+  rows+="<tr><td colspan=5><img src=\"$label/path.svg\" alt=\"$label\"></td></tr>"
+done
+cat >"$out/index.html.tmp" <<HTML
+<!doctype html><html><head><meta charset="utf-8"><title>manikin: the design paper's cases</title>
+<style>body{font:14px sans-serif;margin:2em}td{border-top:1px solid #ccc;padding:4px;vertical-align:top}
+.reached{color:#070}.stalled{color:#a00}.limit{color:#a60}pre{margin:0;white-space:pre-wrap}img{max-width:100%}</style></head>
+<body><h1>manikin: the design paper's cases</h1>
+<p>Each row is one <code>manikin plan</code> run; its result.json, trajectory.csv and path.svg are in the folder named by its label.
+See docs/paper-cases.md for how the scenes were designed.</p>
+<table><tr><th>run</th><th>command</th><th>status</th><th>check</th><th>summary</th></tr>$rows</table></body></html>
+HTML
+mv "$out/index.html.tmp" "$out/index.html"
+echo
+echo "Open $out/index.html for the table and the pictures."
+exit $bad

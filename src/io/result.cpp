@@ -1,0 +1,222 @@
+// Results as files: result.json and trajectory.csv (SI units), written atomically.
+#include "manikin/result.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace manikin {
+namespace {
+
+nlohmann::json to_json(const VecX& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+nlohmann::json to_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+// Shortest text that reads back as the same double.
+std::string number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// End-effector positions of a result's path: the planner's own, or computed when missing.
+std::vector<Vec3> end_effector_trace(const Scenario& scenario, const PlanResult& result) {
+  if (result.end_effector.size() == result.path.size()) return result.end_effector;
+  const KinematicModel& model = scenario.robot.model;
+  KinematicData data(model);
+  std::vector<Vec3> out;
+  out.reserve(result.path.size());
+  for (const VecX& q : result.path) {
+    forward_kinematics(model, data, q);
+    out.push_back(data.frames[static_cast<size_t>(model.end_effector())].p);
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result) {
+  const KinematicModel& model = scenario.robot.model;
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["file"] = scenario.file;
+  j["description"] = scenario.description;
+  j["units"] = "SI: m, rad";
+  j["robot"] = scenario.robot.name;
+  nlohmann::json joints = nlohmann::json::array();
+  for (int k = 0; k < model.num_dof(); ++k) {
+    const MdhJoint& J = model.joint(model.frame_of_dof(k));
+    joints.push_back({{"name", J.name},
+                      {"type", J.type == JointType::prismatic ? "prismatic" : "revolute"},
+                      {"lower", J.lower},
+                      {"upper", J.upper}});
+  }
+  j["joints"] = joints;
+  j["start"] = to_json(scenario.start);
+  j["target"] = to_json(scenario.target);
+  j["tolerance"] = scenario.tolerance;
+
+  j["status"] = to_string(result.status);
+  j["planner"] = result.planner;
+  j["step"] = result.step;
+  j["iterations"] = result.iterations;
+  j["final_distance"] = result.final_distance;
+  nlohmann::json stalls = nlohmann::json::array();
+  for (const StallRecord& s : result.stalls) {
+    stalls.push_back({{"iteration", s.iteration},
+                      {"kind", to_string(s.kind)},
+                      {"posture", to_json(s.posture)},
+                      {"distance", s.distance},
+                      {"repeat_of", s.repeat_of >= 0 ? nlohmann::json(s.repeat_of) : nlohmann::json(nullptr)},
+                      {"step", s.step},
+                      {"intervention", s.intervention},
+                      {"source", s.source},
+                      {"effect", s.effect},
+                      {"applied", s.applied}});
+  }
+  j["stalls"] = stalls;
+  nlohmann::json path = nlohmann::json::array();
+  for (const VecX& q : result.path) path.push_back(to_json(q));
+  j["path"] = path;
+  nlohmann::json ee = nlohmann::json::array();
+  for (const Vec3& p : end_effector_trace(scenario, result)) ee.push_back(to_json(p));
+  j["end_effector"] = ee;
+  j["collision_free"] = result.collision_free;
+  j["elapsed_ms"] = result.elapsed_ms;
+  j["verify_ms"] = result.verify_ms;
+  j["posture_checks"] = result.posture_checks;
+  return j;
+}
+
+namespace {
+void format_value(const nlohmann::json& j, int indent, std::string& out) {
+  const bool container = j.is_array() || j.is_object();
+  if (!container || j.empty()) {
+    out += j.dump();
+    return;
+  }
+  if (indent > 0) {
+    const std::string compact = j.dump();
+    if (compact.size() + static_cast<size_t>(indent) <= 100) {
+      out += compact;
+      return;
+    }
+  }
+  const std::string pad(static_cast<size_t>(indent) + 2, ' ');
+  out += j.is_array() ? "[\n" : "{\n";
+  bool first = true;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!first) out += ",\n";
+    first = false;
+    out += pad;
+    if (j.is_object()) {
+      out += nlohmann::json(it.key()).dump();
+      out += ": ";
+    }
+    format_value(*it, indent + 2, out);
+  }
+  out += '\n';
+  out.append(static_cast<size_t>(indent), ' ');
+  out += j.is_array() ? ']' : '}';
+}
+}  // namespace
+
+std::string format_json(const nlohmann::json& j) {
+  std::string out;
+  format_value(j, 0, out);
+  out += '\n';
+  return out;
+}
+
+std::string trajectory_csv(const Scenario& scenario, const PlanResult& result) {
+  const int dof = scenario.robot.model.num_dof();
+  std::string out = "index";
+  for (int k = 1; k <= dof; ++k) {
+    out += ",q";
+    out += std::to_string(k);
+  }
+  out += ",x,y,z\n";
+  const std::vector<Vec3> ee = end_effector_trace(scenario, result);
+  for (size_t i = 0; i < result.path.size(); ++i) {
+    out += std::to_string(i);
+    const VecX& q = result.path[i];
+    for (int k = 0; k < q.size(); ++k) {
+      out += ',';
+      out += number(q[k]);
+    }
+    for (int c = 0; c < 3; ++c) {
+      out += ',';
+      out += number(ee[i][c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  static std::atomic<unsigned> counter{0};
+  const auto fail = [&](const std::string& what, int err) {
+    throw std::runtime_error("cannot write '" + path + "': " + what + ": " + std::strerror(err));
+  };
+  const std::filesystem::path target(path);
+  const std::filesystem::path dir = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  std::string tmp_name = ".";
+  tmp_name += target.filename().string();
+  tmp_name += ".tmp.";
+  tmp_name += std::to_string(::getpid());
+  tmp_name += '.';
+  tmp_name += std::to_string(counter++);
+  const std::string tmp = (dir / tmp_name).string();
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create a temporary file", errno);
+  const char* p = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      fail("write failed", err);
+    }
+    p += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    fail("fsync failed", err);
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail("close failed", err);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    fail("rename failed", err);
+  }
+}
+
+int exit_status(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::reached: return 0;
+    case PlanStatus::stalled: return 3;
+    case PlanStatus::limit: return 4;
+  }
+  return 1;
+}
+
+}  // namespace manikin

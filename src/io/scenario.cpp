@@ -1,0 +1,907 @@
+// Scenario files: YAML text -> Scenario in SI units, every mistake reported where it is.
+//
+// The reader walks the document once, in the order units, robot (it fixes the number of
+// joints), start, target, obstacles, planner, interventions. Every map's keys are checked
+// against the keys it may hold; every value against the shape it must have. Errors are
+// InputError "file:line:col: error: ...", with 1-based positions from yaml-cpp's marks.
+#include "manikin/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+namespace manikin {
+namespace {
+
+// ---- text helpers ------------------------------------------------------------------------
+
+std::string_view trim(std::string_view s) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  while (!s.empty() && blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::string join(const std::vector<std::string>& words, const std::string& sep = ", ") {
+  std::string out;
+  for (size_t i = 0; i < words.size(); ++i) out += (i ? sep : "") + words[i];
+  return out;
+}
+
+// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
+size_t edit_distance(const std::string& a, const std::string& b) {
+  const size_t n = a.size(), m = b.size();
+  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
+  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (size_t i = 1; i <= n; ++i)
+    for (size_t j = 1; j <= m; ++j) {
+      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::string lowercase(std::string s) {
+  for (char& c : s)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return s;
+}
+
+// The candidate closest to `word`, if it is close enough to be a plausible typo.
+std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.size() > 64) return std::nullopt;
+  std::optional<std::string> best;
+  size_t best_d = std::numeric_limits<size_t>::max();
+  const std::string w = lowercase(word);
+  for (const std::string& c : candidates) {
+    const size_t d = edit_distance(w, lowercase(c));
+    const size_t limit = c.size() >= 8 ? 3 : 2;
+    if (d <= limit && d < c.size() && d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  if (auto c = closest(word, candidates)) return " (did you mean '" + *c + "'?)";
+  return " (expected one of: " + join(candidates) + ")";
+}
+
+std::string shorten(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (out.size() >= 40) return out + "...";
+    out += (c == '\n' || c == '\t' || c == '\r') ? ' ' : c;
+  }
+  return out;
+}
+
+// A whole string as a finite number (an optional leading '+' allowed).
+bool parse_number(std::string_view s, double& out) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return false;
+  }
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(out);
+}
+
+bool parse_whole(std::string_view s, long long& out) {
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return false;
+  }
+  if (s.empty()) return false;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+// ---- located errors and value readers ------------------------------------------------------
+
+std::string describe(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "nothing";
+  if (n.IsScalar()) return "'" + shorten(n.Scalar()) + "'";
+  if (n.IsSequence()) return "a list of " + std::to_string(n.size()) + (n.size() == 1 ? " item" : " items");
+  return "a map";
+}
+
+struct Context {
+  std::string file;
+  double length_factor = 1.0;  // m per file length unit
+  double angle_factor = 1.0;   // rad per file angle unit
+  std::string length_unit = "m";
+  std::string angle_unit = "rad";
+
+  [[noreturn]] void fail_at(const YAML::Mark& m, const std::string& message) const {
+    throw InputError(file, m.line >= 0 ? m.line + 1 : 0, m.line >= 0 && m.column >= 0 ? m.column + 1 : 0,
+                     message);
+  }
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
+    fail_at(at.Mark(), message);
+  }
+
+  std::string scalar(const YAML::Node& n, const std::string& what, const std::string& expected) const {
+    if (!n.IsScalar()) fail(n, "expected " + expected + " for '" + what + "', got " + describe(n));
+    return n.Scalar();
+  }
+
+  std::string text(const YAML::Node& n, const std::string& what) const {
+    return scalar(n, what, "a text");
+  }
+
+  double number(const YAML::Node& n, const std::string& what) const {
+    double v = 0.0;
+    if (!parse_number(trim(scalar(n, what, "a number")), v))
+      fail(n, "expected a number for '" + what + "', got " + describe(n));
+    return v;
+  }
+
+  long long whole(const YAML::Node& n, const std::string& what, long long lo, long long hi) const {
+    long long v = 0;
+    const std::string range = "a whole number from " + std::to_string(lo) +
+                              (hi == std::numeric_limits<int>::max() ? std::string(" up")
+                                                                     : " to " + std::to_string(hi));
+    if (!parse_whole(trim(scalar(n, what, range)), v) || v < lo || v > hi)
+      fail(n, "expected " + range + " for '" + what + "', got " + describe(n));
+    return v;
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& what) const {
+    const std::string s = lowercase(std::string(trim(scalar(n, what, "true or false"))));
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+    fail(n, "expected true or false for '" + what + "', got " + describe(n));
+  }
+
+  // A length or an angle: a bare number in the file's unit, or "40 cm", "5 deg", ...
+  double quantity(const YAML::Node& n, const std::string& what, bool angle) const {
+    const std::string kind = angle ? "an angle" : "a length";
+    const std::string unit = angle ? angle_unit : length_unit;
+    const std::string s = scalar(n, what, kind + " (a number in " + unit + " or a number with a unit)");
+    try {
+      return parse_quantity(s, angle ? angle_factor : length_factor, angle);
+    } catch (const std::invalid_argument& e) {
+      // The unit's problem is worth saying; "not a number" the message says already.
+      const std::string reason = e.what();
+      fail(n, "expected " + kind + " for '" + what + "' (a number in " + unit + " or a number with a unit), got " +
+                  describe(n) + (reason.find("is not a number") == std::string::npos ? ": " + reason : ""));
+    }
+  }
+  double length(const YAML::Node& n, const std::string& what) const { return quantity(n, what, false); }
+  double angle(const YAML::Node& n, const std::string& what) const { return quantity(n, what, true); }
+
+  double positive_length(const YAML::Node& n, const std::string& what) const {
+    const double v = length(n, what);
+    if (!(v > 0.0)) fail(n, "'" + what + "' must be positive, got " + describe(n));
+    return v;
+  }
+  double positive_number(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (!(v > 0.0)) fail(n, "'" + what + "' must be positive, got " + describe(n));
+    return v;
+  }
+
+  std::string choice(const YAML::Node& n, const std::string& what, const std::vector<std::string>& options) const {
+    const std::string s = scalar(n, what, "one of " + join(options));
+    if (std::find(options.begin(), options.end(), s) == options.end())
+      fail(n, "unknown " + what + " '" + shorten(s) + "'" + suggestion(s, options));
+    return s;
+  }
+
+  // A list whose size lies in [lo, hi]; `items` says what the items are, for the message.
+  std::vector<YAML::Node> list(const YAML::Node& n, const std::string& what, const std::string& items,
+                               size_t lo, size_t hi) const {
+    std::string expected;
+    if (lo == hi) expected = "a list of " + std::to_string(lo) + " " + items;
+    else if (hi == std::numeric_limits<size_t>::max()) expected = "a list of at least " + std::to_string(lo) + " " + items;
+    else expected = "a list of " + std::to_string(lo) + " to " + std::to_string(hi) + " " + items;
+    if (!n.IsSequence() || n.size() < lo || n.size() > hi)
+      fail(n, "expected " + expected + " for '" + what + "', got " + describe(n));
+    std::vector<YAML::Node> out;
+    for (const YAML::Node& item : n) out.push_back(item);
+    return out;
+  }
+
+  // [x, y, z] lengths, or also [x, y] (z = 0) when `allow_2d`.
+  Vec3 point(const YAML::Node& n, const std::string& what, bool allow_2d = false) const {
+    const std::string expected = allow_2d ? "a list of 2 or 3 numbers" : "a list of 3 numbers";
+    if (!n.IsSequence() || n.size() < (allow_2d ? 2u : 3u) || n.size() > 3)
+      fail(n, "expected " + expected + " for '" + what + "', got " + describe(n));
+    Vec3 p = Vec3::Zero();
+    for (size_t i = 0; i < n.size(); ++i) p[static_cast<int>(i)] = length(n[i], what + "[" + std::to_string(i + 1) + "]");
+    return p;
+  }
+
+  // XYZ Euler angles [rx, ry, rz]: R = Rx(rx) Ry(ry) Rz(rz).
+  Vec3 angles3(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsSequence() || n.size() != 3)
+      fail(n, "expected a list of 3 angles for '" + what + "', got " + describe(n));
+    Vec3 a;
+    for (int i = 0; i < 3; ++i) a[i] = angle(n[static_cast<size_t>(i)], what + "[" + std::to_string(i + 1) + "]");
+    return a;
+  }
+  static Mat3 euler_xyz(const Vec3& a) {
+    return (Eigen::AngleAxisd(a[0], Vec3::UnitX()) * Eigen::AngleAxisd(a[1], Vec3::UnitY()) *
+            Eigen::AngleAxisd(a[2], Vec3::UnitZ()))
+        .toRotationMatrix();
+  }
+  Mat3 rotation(const YAML::Node& n, const std::string& what) const { return euler_xyz(angles3(n, what)); }
+
+  // A value of degree of freedom k of `model`: an angle for a revolute joint, a length for a
+  // prismatic one.
+  double joint_value(const YAML::Node& n, const std::string& what, const KinematicModel& model, int k) const {
+    const bool revolute = model.joint(model.frame_of_dof(k)).type == JointType::revolute;
+    return quantity(n, what, revolute);
+  }
+
+  std::string joint_unit(const KinematicModel& model, int k) const {
+    return model.joint(model.frame_of_dof(k)).type == JointType::revolute ? angle_unit : length_unit;
+  }
+  double joint_factor(const KinematicModel& model, int k) const {
+    return model.joint(model.frame_of_dof(k)).type == JointType::revolute ? angle_factor : length_factor;
+  }
+
+  // A posture: one value per degree of freedom, within the joint limits.
+  VecX posture(const YAML::Node& n, const std::string& what, const KinematicModel& model) const {
+    const int dof = model.num_dof();
+    if (!n.IsSequence() || static_cast<int>(n.size()) != dof)
+      fail(n, "expected a list of " + std::to_string(dof) + " joint values for '" + what + "' (the robot has " +
+                  std::to_string(dof) + " joints), got " + describe(n));
+    VecX q(dof);
+    for (int k = 0; k < dof; ++k) {
+      const YAML::Node item = n[static_cast<size_t>(k)];
+      const std::string w = what + "[" + std::to_string(k + 1) + "]";
+      double v = joint_value(item, w, model, k);
+      const double lo = model.lower_limits()[k], hi = model.upper_limits()[k];
+      const double slack = 1e-9 * std::max(1.0, std::max(std::abs(lo), std::abs(hi)));
+      if (v < lo - slack || v > hi + slack) {
+        const double f = joint_factor(model, k);
+        fail(item, "'" + w + "' = " + shorten(item.Scalar()) + " is outside the limits [" + format_number(lo / f) +
+                       ", " + format_number(hi / f) + "] " + joint_unit(model, k) + " of joint '" +
+                       model.joint(model.frame_of_dof(k)).name + "'");
+      }
+      q[k] = std::clamp(v, lo, hi);
+    }
+    return q;
+  }
+};
+
+// The entries of one YAML map, in the file's order, with duplicate and unknown keys caught.
+class Map {
+ public:
+  struct Entry {
+    std::string key;
+    YAML::Node key_node, value;
+  };
+
+  Map(const Context& ctx, const YAML::Node& node, std::string path, const std::string& expected = "a map")
+      : ctx_(ctx), node_(node), path_(std::move(path)) {
+    if (!node.IsMap())
+      ctx.fail(node, "expected " + expected + (path_.empty() ? std::string(" at the top level") : " for '" + path_ + "'") +
+                         ", got " + describe(node));
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node k = it->first;
+      if (!k.IsScalar()) ctx.fail(k, "expected a key name" + where() + ", got " + describe(k));
+      const std::string key = k.Scalar();
+      for (const Entry& e : entries_)
+        if (e.key == key)
+          ctx.fail(k, "duplicate key '" + shorten(key) + "'" + where() + " (first given at line " +
+                          std::to_string(e.key_node.Mark().line + 1) + ")");
+      entries_.push_back({key, k, it->second});
+    }
+  }
+
+  // Every key must be one of `known`.
+  void allow(const std::vector<std::string>& known, const std::string& context = "") const {
+    for (const Entry& e : entries_)
+      if (std::find(known.begin(), known.end(), e.key) == known.end()) {
+        std::string msg = "unknown key '" + shorten(e.key) + "'" + context;
+        if (auto c = closest(e.key, known)) msg += " (did you mean '" + *c + "'?)";
+        else msg += " (known keys" + where() + ": " + join(known) + ")";
+        ctx_.fail(e.key_node, msg);
+      }
+  }
+
+  std::optional<YAML::Node> find(const std::string& key) const {
+    for (const Entry& e : entries_)
+      if (e.key == key) return e.value;
+    return std::nullopt;
+  }
+  bool has(const std::string& key) const { return find(key).has_value(); }
+
+  YAML::Node require(const std::string& key) const {
+    if (auto v = find(key)) return *v;
+    ctx_.fail(node_, "missing required key '" + key + "'" + where());
+  }
+
+  const YAML::Node& node() const { return node_; }
+  const std::vector<Entry>& entries() const { return entries_; }
+  // The dotted path of a key of this map, for messages.
+  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+ private:
+  std::string where() const { return path_.empty() ? std::string() : " in '" + path_ + "'"; }
+
+  const Context& ctx_;
+  YAML::Node node_;
+  std::string path_;
+  std::vector<Entry> entries_;
+};
+
+std::string item_path(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
+
+// ---- the parts of a scenario -------------------------------------------------------------
+
+const std::vector<std::string> kTopKeys = {"name",     "description", "units",     "robot",   "start",
+                                           "target",   "tolerance",   "obstacles", "planner", "interventions"};
+const std::vector<std::string> kPresets = {"scara3r", "arm3dof", "mdh"};
+const std::vector<std::string> kPlanners = {"soo", "soo-auto", "rrtconnect"};
+
+void read_units(Context& ctx, const Map& top) {
+  auto u = top.find("units");
+  if (!u) return;
+  Map m(ctx, *u, "units");
+  m.allow({"length", "angle"});
+  if (auto l = m.find("length")) {
+    ctx.length_unit = ctx.choice(*l, "length unit", {"mm", "cm", "m"});
+    ctx.length_factor = ctx.length_unit == "mm" ? 0.001 : ctx.length_unit == "cm" ? 0.01 : 1.0;
+  }
+  if (auto a = m.find("angle")) {
+    ctx.angle_unit = ctx.choice(*a, "angle unit", {"deg", "rad"});
+    ctx.angle_factor = ctx.angle_unit == "deg" ? pi / 180.0 : 1.0;
+  }
+}
+
+bool safe_name(const std::string& s) {
+  if (s.empty() || s.size() > 100 || s.front() == '.' || s.front() == '-') return false;
+  for (char c : s)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' ||
+          c == '.'))
+      return false;
+  return true;
+}
+
+Pose read_base(const Context& ctx, const YAML::Node& n, bool planar) {
+  Map m(ctx, n, "robot.base");
+  m.allow({"position", "rotation"});
+  Pose base = Pose::Identity();
+  if (auto p = m.find("position")) base.translation() = ctx.point(*p, "robot.base.position");
+  if (auto r = m.find("rotation")) {
+    const Vec3 a = ctx.angles3(*r, "robot.base.rotation");
+    // A planar robot stays in the x-y plane only when it is turned about z.
+    if (planar && (a[0] != 0.0 || a[1] != 0.0))
+      ctx.fail(*r, "a planar robot (scara3r) may only be turned about z: 'robot.base.rotation' must be [0, 0, rz]");
+    base.linear() = Context::euler_xyz(a);
+  }
+  return base;
+}
+
+MdhJoint read_mdh_row(const Context& ctx, const YAML::Node& n, size_t i, std::vector<std::string>& names) {
+  const std::string path = item_path("robot.mdh", i);
+  Map m(ctx, n, path, "a map of MDH columns (j, antecedent, sigma, alpha, d, theta, r, min, max, name)");
+  m.allow({"j", "antecedent", "sigma", "alpha", "d", "theta", "r", "min", "max", "name"});
+  const long long j = static_cast<long long>(i) + 1;
+  if (auto v = m.find("j")) {
+    const long long given = ctx.whole(*v, m.path("j"), 1, std::numeric_limits<int>::max());
+    if (given != j)
+      ctx.fail(*v, "rows of 'robot.mdh' are numbered 1, 2, 3, ... in order: expected j: " + std::to_string(j) +
+                       ", got " + describe(*v));
+  }
+  MdhJoint J;
+  J.antecedent = static_cast<int>(j - 1) - 1;  // default: the row above (the base for row 1)
+  if (auto v = m.find("antecedent")) {
+    const long long a = ctx.whole(*v, m.path("antecedent"), 0, std::numeric_limits<int>::max());
+    if (a >= j)
+      ctx.fail(*v, "'" + m.path("antecedent") + "' must be 0 (the base) or the number of a row above " +
+                       std::to_string(j) + ", got " + describe(*v));
+    J.antecedent = static_cast<int>(a) - 1;
+  }
+  long long sigma = 0;
+  if (auto v = m.find("sigma")) {
+    long long s = -1;
+    if (!v->IsScalar() || !parse_whole(trim(v->Scalar()), s) || s < 0 || s > 2)
+      ctx.fail(*v, "expected 0 (revolute), 1 (prismatic) or 2 (fixed) for '" + m.path("sigma") + "', got " +
+                       describe(*v));
+    sigma = s;
+  }
+  J.type = sigma == 0 ? JointType::revolute : sigma == 1 ? JointType::prismatic : JointType::fixed;
+  if (auto v = m.find("alpha")) J.alpha = ctx.angle(*v, m.path("alpha"));
+  if (auto v = m.find("d")) J.d = ctx.length(*v, m.path("d"));
+  if (auto v = m.find("theta")) J.theta = ctx.angle(*v, m.path("theta"));
+  if (auto v = m.find("r")) J.r = ctx.length(*v, m.path("r"));
+  if (J.type == JointType::fixed) {
+    for (const char* k : {"min", "max"})
+      if (auto v = m.find(k))
+        ctx.fail(*v, "'" + m.path(k) + "': a fixed frame (sigma 2) has no joint limits");
+    J.lower = J.upper = 0.0;
+  } else {
+    const bool revolute = J.type == JointType::revolute;
+    if (!revolute && (!m.has("min") || !m.has("max")))
+      ctx.fail(n, "missing required key '" + std::string(m.has("min") ? "max" : "min") + "' in '" + path +
+                      "' (a prismatic joint needs its limits)");
+    J.lower = -pi;
+    J.upper = pi;
+    if (auto v = m.find("min")) J.lower = ctx.quantity(*v, m.path("min"), revolute);
+    if (auto v = m.find("max")) J.upper = ctx.quantity(*v, m.path("max"), revolute);
+    if (J.lower > J.upper)
+      ctx.fail(m.has("max") ? *m.find("max") : n, "'" + m.path("max") + "' must not be below '" + m.path("min") + "'");
+  }
+  J.name = "j" + std::to_string(j);
+  YAML::Node name_node = n;
+  if (auto v = m.find("name")) {
+    J.name = ctx.text(*v, m.path("name"));
+    name_node = *v;
+    if (J.name.empty()) ctx.fail(*v, "'" + m.path("name") + "' must not be empty");
+  }
+  if (std::find(names.begin(), names.end(), J.name) != names.end())
+    ctx.fail(name_node, "the frame name '" + shorten(J.name) + "' of row " + std::to_string(j) +
+                            " is already used by another row; give it a 'name'");
+  names.push_back(J.name);
+  return J;
+}
+
+int read_end_effector(const Context& ctx, const YAML::Node& n, const std::vector<std::string>& frame_names) {
+  const std::string name = ctx.text(n, "robot.end_effector");
+  const auto it = std::find(frame_names.begin(), frame_names.end(), name);
+  if (it == frame_names.end())
+    ctx.fail(n, "unknown frame '" + shorten(name) + "' for 'robot.end_effector'" + suggestion(name, frame_names));
+  return static_cast<int>(it - frame_names.begin());
+}
+
+Robot read_robot(const Context& ctx, const Map& top) {
+  const YAML::Node node = top.require("robot");
+  Map m(ctx, node, "robot");
+  const std::string preset = ctx.choice(m.require("preset"), "robot preset", kPresets);
+  const std::string context = " for robot preset " + preset;
+  const auto build = [&](auto&& make) {
+    try {
+      return make();
+    } catch (const std::invalid_argument& e) {
+      ctx.fail(node, std::string("cannot build the robot: ") + e.what());
+    }
+  };
+  Robot robot;
+  if (preset == "mdh") {
+    m.allow({"preset", "mdh", "radius", "end_effector", "base"}, context);
+    const YAML::Node table = m.require("mdh");
+    const auto rows = ctx.list(table, "robot.mdh", "rows", 1, 1000);
+    std::vector<std::string> names;
+    std::vector<MdhJoint> joints;
+    for (size_t i = 0; i < rows.size(); ++i) joints.push_back(read_mdh_row(ctx, rows[i], i, names));
+    if (std::none_of(joints.begin(), joints.end(), [](const MdhJoint& J) { return J.type != JointType::fixed; }))
+      ctx.fail(table, "the MDH table has no joint: give at least one row sigma 0 (revolute) or 1 (prismatic)");
+    const double radius = m.has("radius") ? ctx.positive_length(*m.find("radius"), "robot.radius") : 0.03;
+    const int ee = m.has("end_effector") ? read_end_effector(ctx, *m.find("end_effector"), names) : -1;
+    const Pose base = m.has("base") ? read_base(ctx, *m.find("base"), false) : Pose::Identity();
+    robot = build([&] { return make_from_mdh(joints, radius, ee, base); });
+    return robot;
+  }
+
+  if (preset == "scara3r") {
+    m.allow({"preset", "links", "width", "thickness", "limits", "end_effector", "base"}, context);
+    const auto links = ctx.list(m.require("links"), "robot.links", "link lengths", 3, 3);
+    double l[3];
+    for (int i = 0; i < 3; ++i) l[i] = ctx.positive_length(links[static_cast<size_t>(i)], item_path("robot.links", static_cast<size_t>(i)));
+    const double width = m.has("width") ? ctx.positive_length(*m.find("width"), "robot.width") : 0.02;
+    const double thickness = m.has("thickness") ? ctx.positive_length(*m.find("thickness"), "robot.thickness") : width;
+    robot = build([&] { return make_scara3r(l[0], l[1], l[2], width, thickness); });
+  } else {  // arm3dof
+    m.allow({"preset", "links", "radius", "limits", "end_effector", "base"}, context);
+    const auto links = ctx.list(m.require("links"), "robot.links", "lengths (upper arm, forearm)", 2, 2);
+    const double upper = ctx.positive_length(links[0], "robot.links[1]");
+    const double fore = ctx.positive_length(links[1], "robot.links[2]");
+    const double radius = m.has("radius") ? ctx.positive_length(*m.find("radius"), "robot.radius") : 0.03;
+    robot = build([&] { return make_arm3dof(upper, fore, radius); });
+  }
+
+  // Optional changes to the preset's model: joint limits, base placement, end-effector frame.
+  if (m.has("limits") || m.has("base") || m.has("end_effector")) {
+    std::vector<MdhJoint> joints = robot.model.joints();
+    const KinematicModel& model = robot.model;
+    if (auto lim = m.find("limits")) {
+      const int dof = model.num_dof();
+      const auto pairs = ctx.list(*lim, "robot.limits", "[min, max] pairs (one per joint)", static_cast<size_t>(dof),
+                                  static_cast<size_t>(dof));
+      for (int k = 0; k < dof; ++k) {
+        const std::string w = item_path("robot.limits", static_cast<size_t>(k));
+        const YAML::Node& pr = pairs[static_cast<size_t>(k)];
+        if (!pr.IsSequence() || pr.size() != 2)
+          ctx.fail(pr, "expected a list of 2 numbers [min, max] for '" + w + "', got " + describe(pr));
+        const double lo = ctx.joint_value(pr[0], w + "[1]", model, k);
+        const double hi = ctx.joint_value(pr[1], w + "[2]", model, k);
+        if (lo > hi) ctx.fail(pr, "'" + w + "': min must not exceed max");
+        MdhJoint& J = joints[static_cast<size_t>(model.frame_of_dof(k))];
+        J.lower = lo;
+        J.upper = hi;
+      }
+    }
+    Pose base = model.base();
+    if (auto b = m.find("base")) base = read_base(ctx, *b, robot.planar);
+    int ee = model.end_effector();
+    if (auto e = m.find("end_effector")) {
+      std::vector<std::string> names;
+      for (const MdhJoint& J : joints) names.push_back(J.name);
+      ee = read_end_effector(ctx, *e, names);
+    }
+    robot.model = build([&] { return KinematicModel(joints, base, ee); });
+    for (int k = 0; k < robot.model.num_dof(); ++k)
+      robot.neutral[k] = std::clamp(robot.neutral[k], robot.model.lower_limits()[k], robot.model.upper_limits()[k]);
+  }
+  return robot;
+}
+
+Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::vector<std::string>& names) {
+  const std::string path = item_path("obstacles", i);
+  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, mesh)");
+  const std::string type = ctx.choice(m.require("type"), "obstacle type", {"box", "triangle", "sphere", "mesh"});
+  const std::string context = " for an obstacle of type " + type;
+  std::string name = type + std::to_string(i + 1);
+  YAML::Node name_node = n;
+  if (auto v = m.find("name")) {
+    name = ctx.text(*v, m.path("name"));
+    name_node = *v;
+    if (name.empty()) ctx.fail(*v, "'" + m.path("name") + "' must not be empty");
+  }
+  if (std::find(names.begin(), names.end(), name) != names.end())
+    ctx.fail(name_node, "the obstacle name '" + shorten(name) + "' is used twice");
+  names.push_back(name);
+
+  const auto build = [&](auto&& make) {
+    try {
+      return make();
+    } catch (const std::invalid_argument& e) {
+      ctx.fail(n, std::string("cannot build the obstacle: ") + e.what());
+    }
+  };
+  const auto positive3 = [&](const YAML::Node& v, const std::string& w) {
+    const Vec3 s = ctx.point(v, w);
+    for (int k = 0; k < 3; ++k)
+      if (!(s[k] > 0.0)) ctx.fail(v[static_cast<size_t>(k)], "'" + w + "[" + std::to_string(k + 1) + "]' must be positive, got " + describe(v[static_cast<size_t>(k)]));
+    return s;
+  };
+
+  if (type == "box") {
+    m.allow({"type", "name", "center", "size", "rotation"}, context);
+    const Vec3 c = ctx.point(m.require("center"), m.path("center"));
+    const Vec3 s = positive3(m.require("size"), m.path("size"));
+    const Mat3 R = m.has("rotation") ? ctx.rotation(*m.find("rotation"), m.path("rotation")) : Mat3::Identity();
+    return build([&] { return make_box(name, c, s, R); });
+  }
+  if (type == "sphere") {
+    m.allow({"type", "name", "center", "radius"}, context);
+    const Vec3 c = ctx.point(m.require("center"), m.path("center"));
+    const double r = ctx.positive_length(m.require("radius"), m.path("radius"));
+    return build([&] { return make_sphere(name, c, r); });
+  }
+  if (type == "triangle") {
+    m.allow({"type", "name", "vertices", "thickness"}, context);
+    const YAML::Node vn = m.require("vertices");
+    const auto vs = ctx.list(vn, m.path("vertices"), "points ([x, y] or [x, y, z])", 3, 3);
+    Vec3 p[3];
+    for (size_t k = 0; k < 3; ++k) p[k] = ctx.point(vs[k], item_path(m.path("vertices"), k), true);
+    // Twice the area against the longest side squared: near zero for a sliver or a point. The
+    // absolute bound matches make_triangle_prism's own check.
+    const double scale = std::max({(p[1] - p[0]).norm(), (p[2] - p[0]).norm(), (p[2] - p[1]).norm()});
+    const double area2 = (p[1] - p[0]).cross(p[2] - p[0]).norm();
+    if (!(area2 > 1e-9 * scale * scale) || area2 < 1e-12)
+      ctx.fail(vn, "the vertices of '" + m.path("vertices") + "' are collinear: they make no triangle");
+    const double t = m.has("thickness") ? ctx.positive_length(*m.find("thickness"), m.path("thickness")) : 0.1;
+    return build([&] { return make_triangle_prism(name, p[0], p[1], p[2], t); });
+  }
+  // mesh
+  m.allow({"type", "name", "vertices", "triangles", "position", "rotation"}, context);
+  const auto vs = ctx.list(m.require("vertices"), m.path("vertices"), "points [x, y, z]", 3,
+                           std::numeric_limits<size_t>::max());
+  std::vector<Vec3> vertices;
+  vertices.reserve(vs.size());
+  for (size_t k = 0; k < vs.size(); ++k) vertices.push_back(ctx.point(vs[k], item_path(m.path("vertices"), k)));
+  const auto ts = ctx.list(m.require("triangles"), m.path("triangles"), "triangles [i, j, k]", 1,
+                           std::numeric_limits<size_t>::max());
+  std::vector<std::array<int, 3>> triangles;
+  triangles.reserve(ts.size());
+  const long long nv = static_cast<long long>(vertices.size());
+  for (size_t k = 0; k < ts.size(); ++k) {
+    const std::string w = item_path(m.path("triangles"), k);
+    const auto idx = ctx.list(ts[k], w, "vertex indices (0-based)", 3, 3);
+    std::array<int, 3> t{};
+    for (size_t c = 0; c < 3; ++c) {
+      long long v = -1;
+      if (!idx[c].IsScalar() || !parse_whole(trim(idx[c].Scalar()), v))
+        ctx.fail(idx[c], "expected a vertex index for '" + w + "', got " + describe(idx[c]));
+      if (v < 0 || v >= nv)
+        ctx.fail(idx[c], "vertex index " + shorten(idx[c].Scalar()) + " in '" + w + "' is out of range: the mesh has " +
+                             std::to_string(nv) + " vertices, numbered 0 to " + std::to_string(nv - 1));
+      t[c] = static_cast<int>(v);
+    }
+    triangles.push_back(t);
+  }
+  Pose pose = Pose::Identity();
+  if (auto p = m.find("position")) pose.translation() = ctx.point(*p, m.path("position"));
+  if (auto r = m.find("rotation")) pose.linear() = ctx.rotation(*r, m.path("rotation"));
+  return build([&] { return make_mesh(name, std::move(vertices), std::move(triangles), pose); });
+}
+
+void read_planner(const Context& ctx, const Map& top, Scenario& s) {
+  auto pn = top.find("planner");
+  if (!pn) return;
+  Map m(ctx, *pn, "planner");
+  m.allow({"algorithm", "step", "max_iterations", "neighbourhood", "max_stalls", "resolution", "self_collision",
+           "escape", "rrt"});
+  const int big = std::numeric_limits<int>::max();
+  if (auto v = m.find("algorithm")) s.planner = ctx.choice(*v, "planner algorithm", kPlanners);
+  if (auto v = m.find("step")) {
+    s.soo.step = ctx.angle(*v, "planner.step");
+    if (!(s.soo.step > 0.0)) ctx.fail(*v, "'planner.step' must be positive, got " + describe(*v));
+  }
+  if (auto v = m.find("max_iterations")) s.soo.max_iterations = static_cast<int>(ctx.whole(*v, "planner.max_iterations", 1, big));
+  if (auto v = m.find("neighbourhood")) {
+    s.soo.full_neighbourhood = ctx.choice(*v, "neighbourhood", {"axes", "full"}) == "full";
+    if (s.soo.full_neighbourhood && s.robot.model.num_dof() > 4)
+      ctx.fail(*v, "'planner.neighbourhood: full' needs at most 4 joints (3^n - 1 neighbours); the robot has " +
+                       std::to_string(s.robot.model.num_dof()));
+  }
+  if (auto v = m.find("max_stalls")) s.soo.max_stalls = static_cast<int>(ctx.whole(*v, "planner.max_stalls", 1, big));
+  if (auto v = m.find("resolution")) s.collision.resolution = ctx.positive_length(*v, "planner.resolution");
+  if (auto v = m.find("self_collision")) s.collision.self_collision = ctx.boolean(*v, "planner.self_collision");
+  if (auto e = m.find("escape")) {
+    Map em(ctx, *e, "planner.escape");
+    em.allow({"time_limit", "goal_samples", "seed"});
+    if (auto v = em.find("time_limit")) s.escape.time_limit = ctx.positive_number(*v, "planner.escape.time_limit");
+    if (auto v = em.find("goal_samples")) s.escape.goal_samples = static_cast<int>(ctx.whole(*v, "planner.escape.goal_samples", 1, 100000));
+    if (auto v = em.find("seed")) s.escape.seed = static_cast<unsigned>(ctx.whole(*v, "planner.escape.seed", 0, 4294967295LL));
+  }
+  if (auto r = m.find("rrt")) {
+    Map rm(ctx, *r, "planner.rrt");
+    rm.allow({"time_limit", "goal_samples", "simplify", "seed"});
+    if (auto v = rm.find("time_limit")) s.rrt.time_limit = ctx.positive_number(*v, "planner.rrt.time_limit");
+    if (auto v = rm.find("goal_samples")) s.rrt.goal_samples = static_cast<int>(ctx.whole(*v, "planner.rrt.goal_samples", 1, 100000));
+    if (auto v = rm.find("simplify")) s.rrt.simplify = ctx.boolean(*v, "planner.rrt.simplify");
+    if (auto v = rm.find("seed")) s.rrt.seed = static_cast<unsigned>(ctx.whole(*v, "planner.rrt.seed", 0, 4294967295LL));
+  }
+}
+
+ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const std::string& path,
+                                 const KinematicModel& model) {
+  Map m(ctx, n, path, "a map like {on_stall: 1, set_step: 0.06 rad}");
+  const std::vector<std::string> actions = {"set_step", "set_posture", "follow_guide"};
+  m.allow({"on_stall", "set_step", "set_posture", "follow_guide", "note"});
+  ScriptedAction a;
+  a.on_stall = static_cast<int>(ctx.whole(m.require("on_stall"), m.path("on_stall"), 1, std::numeric_limits<int>::max()));
+  std::vector<std::string> given;
+  for (const std::string& k : actions)
+    if (m.has(k)) given.push_back(k);
+  if (given.empty()) ctx.fail(n, "'" + path + "' needs one action: set_step, set_posture or follow_guide");
+  if (given.size() > 1)
+    ctx.fail(*m.find(given[1]), "'" + path + "' has two actions ('" + given[0] + "' and '" + given[1] +
+                                    "'): give each its own item");
+  Intervention& iv = a.action;
+  iv.source = "script";
+  if (auto v = m.find("note")) iv.note = ctx.text(*v, m.path("note"));
+  if (auto v = m.find("set_step")) {
+    iv.kind = Intervention::Kind::set_step;
+    iv.step = ctx.angle(*v, m.path("set_step"));
+    if (!(iv.step > 0.0)) ctx.fail(*v, "'" + m.path("set_step") + "' must be positive, got " + describe(*v));
+  } else if (auto v = m.find("set_posture")) {
+    iv.kind = Intervention::Kind::set_posture;
+    iv.posture = ctx.posture(*v, m.path("set_posture"), model);
+  } else {
+    const YAML::Node g = *m.find("follow_guide");
+    Map gm(ctx, g, m.path("follow_guide"), "a map with 'postures' or 'points'");
+    gm.allow({"postures", "points"});
+    if (gm.has("postures") == gm.has("points"))
+      ctx.fail(g, "'" + m.path("follow_guide") + "' needs exactly one of 'postures' (joint values) or 'points' "
+                  "(end-effector positions)");
+    if (auto ps = gm.find("postures")) {
+      iv.kind = Intervention::Kind::follow_postures;
+      const auto items = ctx.list(*ps, gm.path("postures"), "postures", 1, std::numeric_limits<size_t>::max());
+      for (size_t k = 0; k < items.size(); ++k) iv.postures.push_back(ctx.posture(items[k], item_path(gm.path("postures"), k), model));
+    } else {
+      iv.kind = Intervention::Kind::follow_points;
+      const YAML::Node pts = *gm.find("points");
+      const auto items = ctx.list(pts, gm.path("points"), "points [x, y, z]", 1, std::numeric_limits<size_t>::max());
+      for (size_t k = 0; k < items.size(); ++k) iv.points.push_back(ctx.point(items[k], item_path(gm.path("points"), k)));
+    }
+  }
+  return a;
+}
+
+Scenario read_scenario(const std::string& text, const std::string& file) {
+  Context ctx;
+  ctx.file = file;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ctx.fail_at(e.mark, "malformed YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(file, 0, 0, "the scenario is empty: expected a map with at least 'robot' and 'target'");
+  Map top(ctx, root, "", "a map of keys (name, robot, target, ...)");
+  top.allow(kTopKeys);
+  read_units(ctx, top);
+
+  Scenario s;
+  s.file = file;
+  s.length_unit = ctx.length_unit;
+  s.angle_unit = ctx.angle_unit;
+  if (auto v = top.find("name")) {
+    s.name = ctx.text(*v, "name");
+    if (!safe_name(s.name))
+      ctx.fail(*v, "'name' must be a plain word (letters, digits, '-', '_', '.'; it names the output folder), got " +
+                       describe(*v));
+  } else {
+    const std::string stem = std::filesystem::path(file).stem().string();
+    s.name = safe_name(stem) ? stem : "scenario";
+  }
+  if (auto v = top.find("description")) s.description = ctx.text(*v, "description");
+
+  s.robot = read_robot(ctx, top);
+  const KinematicModel& model = s.robot.model;
+  const auto locate = [](const YAML::Node& n) {
+    const YAML::Mark m = n.Mark();
+    return Scenario::Location{m.line >= 0 ? m.line + 1 : 0, m.line >= 0 && m.column >= 0 ? m.column + 1 : 0};
+  };
+  if (auto v = top.find("start")) {
+    s.start = ctx.posture(*v, "start", model);
+    s.start_location = locate(*v);
+  } else {
+    s.start = s.robot.neutral;
+    s.start_location = locate(root);
+  }
+  s.target = ctx.point(top.require("target"), "target");
+  if (auto v = top.find("tolerance")) s.tolerance = ctx.positive_length(*v, "tolerance");
+
+  if (auto o = top.find("obstacles"); o && !o->IsNull()) {
+    const auto items = ctx.list(*o, "obstacles", "obstacles", 0, std::numeric_limits<size_t>::max());
+    std::vector<std::string> names;
+    for (size_t i = 0; i < items.size(); ++i) s.scene.obstacles.push_back(read_obstacle(ctx, items[i], i, names));
+  }
+  read_planner(ctx, top, s);
+  if (auto iv = top.find("interventions"); iv && !iv->IsNull()) {
+    const auto items = ctx.list(*iv, "interventions", "interventions", 0, std::numeric_limits<size_t>::max());
+    for (size_t i = 0; i < items.size(); ++i)
+      s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model));
+  }
+  return s;
+}
+
+}  // namespace
+
+double parse_quantity(const std::string& text, double default_factor, bool angle) {
+  const std::string_view s = trim(text);
+  if (s.empty()) throw std::invalid_argument("no number given");
+  // The number is the longest prefix made of number characters; the rest is the unit.
+  size_t end = 0;
+  while (end < s.size()) {
+    const char c = s[end];
+    const bool exp_sign = (c == '+' || c == '-') && end > 0 && (s[end - 1] == 'e' || s[end - 1] == 'E');
+    const bool exp = (c == 'e' || c == 'E') && end > 0 && end + 1 < s.size() &&
+                     (std::isdigit(static_cast<unsigned char>(s[end + 1])) || s[end + 1] == '+' || s[end + 1] == '-');
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.' || ((c == '+' || c == '-') && end == 0) || exp_sign || exp)
+      ++end;
+    else
+      break;
+  }
+  double v = 0.0;
+  if (!parse_number(s.substr(0, end), v))
+    throw std::invalid_argument("'" + shorten(text) + "' is not a number, or a number with a unit");
+  const std::string unit(trim(s.substr(end)));
+  if (unit.empty()) return v * default_factor;
+  const std::vector<std::string> angles = {"rad", "deg"}, lengths = {"m", "cm", "mm"};
+  if (angle) {
+    if (unit == "rad") return v;
+    if (unit == "deg" || unit == "\xC2\xB0") return v * (pi / 180.0);
+    if (std::find(lengths.begin(), lengths.end(), unit) != lengths.end())
+      throw std::invalid_argument("'" + unit + "' is a length unit, an angle needs rad or deg");
+    throw std::invalid_argument("unknown unit '" + shorten(unit) + "'" + suggestion(unit, angles));
+  }
+  if (unit == "m") return v;
+  if (unit == "cm") return v * 0.01;
+  if (unit == "mm") return v * 0.001;
+  if (std::find(angles.begin(), angles.end(), unit) != angles.end())
+    throw std::invalid_argument("'" + unit + "' is an angle unit, a length needs m, cm or mm");
+  throw std::invalid_argument("unknown unit '" + shorten(unit) + "'" + suggestion(unit, lengths));
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& file_name) {
+  try {
+    return read_scenario(yaml_text, file_name);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's own errors while the document is walked (they should not happen, the reader
+    // checks every node's kind first), located all the same.
+    const YAML::Mark& m = e.mark;
+    throw InputError(file_name, m.line >= 0 ? m.line + 1 : 0, m.line >= 0 && m.column >= 0 ? m.column + 1 : 0, e.msg);
+  }
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, 0, "no such scenario file");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, 0, 0, "is a folder, not a scenario file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open the scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, 0, "cannot read the scenario file");
+  return parse_scenario(text.str(), path);
+}
+
+ScriptedAction parse_intervention(const Scenario& scenario, const std::string& yaml_text,
+                                  const std::string& origin) {
+  Context ctx;
+  ctx.file = origin;
+  ctx.length_unit = scenario.length_unit;
+  ctx.angle_unit = scenario.angle_unit;
+  ctx.length_factor = scenario.length_unit == "mm" ? 0.001 : scenario.length_unit == "cm" ? 0.01 : 1.0;
+  ctx.angle_factor = scenario.angle_unit == "deg" ? pi / 180.0 : 1.0;
+  try {
+    YAML::Node n;
+    try {
+      n = YAML::Load(yaml_text);
+    } catch (const YAML::Exception& e) {
+      ctx.fail_at(e.mark, "malformed YAML: " + e.msg);
+    }
+    return read_intervention(ctx, n, "intervention", scenario.robot.model);
+  } catch (const YAML::Exception& e) {
+    ctx.fail_at(e.mark, e.msg);
+  }
+}
+
+void check_scenario_world(const Scenario& scenario, const CollisionModel& world) {
+  CollisionData data(world);
+  if (in_collision(world, data, scenario.start))
+    throw InputError(scenario.file, scenario.start_location.line, scenario.start_location.column,
+                     "the start posture collides with the scene" +
+                         std::string(world.options().self_collision ? " or with the robot itself" : ""));
+}
+
+PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
+  const std::string name = planner.empty() ? scenario.planner : planner;
+  if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
+    throw InputError("unknown planner '" + shorten(name) + "'" + suggestion(name, kPlanners));
+  PlanProblem problem;
+  problem.world = &world;
+  problem.start = scenario.start;
+  problem.target = scenario.target;
+  problem.tolerance = scenario.tolerance;
+  problem.end_effector = -1;
+
+  PlanResult result;
+  if (name == "rrtconnect") {
+    result = plan_rrtconnect(problem, scenario.rrt);
+  } else if (name == "soo") {
+    std::unique_ptr<ScriptedAdvisor> script;
+    if (!scenario.interventions.empty()) script = std::make_unique<ScriptedAdvisor>(scenario.interventions);
+    result = plan_soo(problem, scenario.soo, script.get());
+  } else {  // soo-auto
+    ChainAdvisor chain;
+    if (!scenario.interventions.empty()) chain.add(std::make_unique<ScriptedAdvisor>(scenario.interventions));
+    chain.add(std::make_unique<EscapeAdvisor>(scenario.escape));
+    result = plan_soo(problem, scenario.soo, &chain);
+  }
+  result.planner = name;
+  return result;
+}
+
+}  // namespace manikin

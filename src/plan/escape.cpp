@@ -1,0 +1,522 @@
+// OMPL in manikin: the automatic escape advisor (EscapeAdvisor), the RRT-Connect baseline
+// planner (plan_rrtconnect) and the goal-posture sampler both use (sample_goal_postures).
+//
+// OMPL sees exactly our collision world: a StateValidityChecker calling in_collision (and the
+// joint limits), and a MotionValidator calling motion_is_free, so an OMPL edge is checked at
+// the same continuous-motion resolution as a SOO step; OMPL's own discrete motion check (whose
+// default resolution clips corners) is never used. Its longest-valid-segment fraction is set
+// small anyway, for anything in OMPL that interpolates by it.
+//
+// Determinism. ompl::RNG::setSeed only affects RNGs created after it and warns when one
+// already exists, so it is called once per process (the first seed given wins; later seeds
+// cannot reseed it). Per-call determinism does not depend on it: every RNG whose numbers
+// shape the result (the state sampler, RRT-Connect's own, the path simplifier's) is given a
+// local seed derived from the call's seed. Only the nearest-neighbour structure's internal
+// pivot choice draws from the global sequence, and it does not change query answers.
+// A run that hits its time limit is of course not reproducible.
+//
+// OMPL's console output is turned down to warnings once per process.
+#include "manikin/plan.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <random>
+
+namespace manikin {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// OMPL rejects a zero seed; mix the call's seed with a per-use salt.
+std::uint_fast32_t derived_seed(unsigned seed, std::uint32_t salt) {
+  std::uint32_t x = static_cast<std::uint32_t>(seed) * 2654435761u ^ salt;
+  x ^= x >> 16;
+  x *= 0x45d9f3bu;
+  x ^= x >> 16;
+  return x == 0 ? 0x9e3779b9u : x;
+}
+
+void init_ompl_once(unsigned seed) {
+  static std::once_flag flag;
+  std::call_once(flag, [seed] {
+    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+    ompl::RNG::setSeed(derived_seed(seed, 0x0badc0deu));
+  });
+}
+
+int resolve_frame(const KinematicModel& model, int frame) {
+  if (frame >= 0) return frame;
+  return model.end_effector() >= 0 ? model.end_effector() : model.num_frames() - 1;
+}
+
+// Joint limits usable for sampling: non-finite limits become +/- pi (revolute) or
+// +/- 10 m (prismatic).
+void sampling_limits(const KinematicModel& model, VecX& lo, VecX& hi) {
+  const int n = model.num_dof();
+  lo = model.lower_limits();
+  hi = model.upper_limits();
+  for (int d = 0; d < n; ++d) {
+    const bool prismatic = model.joint(model.frame_of_dof(d)).type == JointType::prismatic;
+    const double wide = prismatic ? 10.0 : pi;
+    if (!std::isfinite(lo[d])) lo[d] = -wide;
+    if (!std::isfinite(hi[d])) hi[d] = wide;
+  }
+}
+
+bool near_any(const std::vector<VecX>& set, const VecX& q, double tol) {
+  for (const VecX& s : set)
+    if ((s - q).cwiseAbs().maxCoeff() < tol) return true;
+  return false;
+}
+
+constexpr double kDuplicateTolerance = 0.02;  // rad (or m): two postures closer are one
+
+// ---- OMPL glue ---------------------------------------------------------------------------
+
+// What the validity checker and the motion validator share: the world and one workspace.
+// RRT-Connect and the path simplifier are single-threaded, so one CollisionData suffices.
+struct CheckContext {
+  explicit CheckContext(const CollisionModel& w)
+      : world(w), data(w), q(w.kinematics().num_dof()), q0(q), q1(q) {}
+  const CollisionModel& world;
+  CollisionData data;
+  VecX q, q0, q1;  // scratch
+
+  static void copy(const ob::State* s, VecX& out) {
+    const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = v[i];
+  }
+};
+
+class ValidityChecker : public ob::StateValidityChecker {
+ public:
+  ValidityChecker(const ob::SpaceInformationPtr& si, std::shared_ptr<CheckContext> ctx)
+      : ob::StateValidityChecker(si), ctx_(std::move(ctx)) {}
+  bool isValid(const ob::State* state) const override {
+    if (!si_->satisfiesBounds(state)) return false;
+    CheckContext::copy(state, ctx_->q);
+    return !in_collision(ctx_->world, ctx_->data, ctx_->q);
+  }
+
+ private:
+  std::shared_ptr<CheckContext> ctx_;
+};
+
+// Straight joint-space motions checked by our continuous rule (motion_is_free). s1 is
+// assumed valid, as OMPL's contract says.
+class ContinuousMotionValidator : public ob::MotionValidator {
+ public:
+  ContinuousMotionValidator(const ob::SpaceInformationPtr& si, std::shared_ptr<CheckContext> ctx)
+      : ob::MotionValidator(si), ctx_(std::move(ctx)) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    if (!si_->satisfiesBounds(s2)) {
+      ++invalid_;
+      return false;
+    }
+    CheckContext::copy(s1, ctx_->q0);
+    CheckContext::copy(s2, ctx_->q1);
+    const bool ok = motion_is_free(ctx_->world, ctx_->data, ctx_->q0, ctx_->q1);
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    CheckContext& c = *ctx_;
+    CheckContext::copy(s1, c.q0);
+    CheckContext::copy(s2, c.q1);
+    const int n = std::max(1, motion_intervals(c.world, c.q0, c.q1));
+    for (int i = 1; i <= n; ++i) {
+      const double t = static_cast<double>(i) / n;
+      c.q = c.q0 + t * (c.q1 - c.q0);
+      if (in_collision(c.world, c.data, c.q)) {
+        const double t_ok = static_cast<double>(i - 1) / n;
+        if (last_valid.first) si_->getStateSpace()->interpolate(s1, s2, t_ok, last_valid.first);
+        last_valid.second = t_ok;
+        ++invalid_;
+        return false;
+      }
+    }
+    ++valid_;
+    return true;
+  }
+
+ private:
+  std::shared_ptr<CheckContext> ctx_;
+};
+
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
+      : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededRRTConnect : public og::RRTConnect {
+ public:
+  SeededRRTConnect(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : og::RRTConnect(si) {
+    rng_.setLocalSeed(seed);
+  }
+  std::size_t tree_states() const {
+    return (tStart_ ? tStart_->size() : 0) + (tGoal_ ? tGoal_->size() : 0);
+  }
+};
+
+class SeededSimplifier : public og::PathSimplifier {
+ public:
+  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
+      : og::PathSimplifier(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+struct RrtRun {
+  ob::PlannerStatus status;
+  bool exact = false;
+  std::vector<VecX> path;        // start first; empty when nothing was found
+  long long posture_checks = 0;
+  std::size_t tree_states = 0;
+  double solve_ms = 0.0, simplify_ms = 0.0;
+};
+
+// RRT-Connect from `start` to any of `goals` within `solve_s` seconds, then (optionally) the
+// path simplifier for at most `simplify_s` seconds: OMPL's full schedule, or a quick one.
+RrtRun run_rrtconnect(const CollisionModel& world, const VecX& start, const std::vector<VecX>& goals,
+                      double solve_s, bool simplify, bool full_simplify, double simplify_s,
+                      unsigned seed) {
+  init_ompl_once(seed);
+  const KinematicModel& model = world.kinematics();
+  const int n = model.num_dof();
+
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  VecX lo, hi;
+  sampling_limits(model, lo, hi);
+  ob::RealVectorBounds bounds(n);
+  for (int d = 0; d < n; ++d) {
+    bounds.setLow(d, lo[d]);
+    bounds.setHigh(d, hi[d]);
+  }
+  space->setBounds(bounds);
+  const std::uint_fast32_t sampler_seed = derived_seed(seed, 0x5a3c1e77u);
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, sampler_seed);
+  });
+  // Our motion validator does not use this fraction, but keep OMPL's own notion of a valid
+  // segment at about the collision resolution, in joint space, for anything that reads it.
+  {
+    const double sweep = std::max(1e-9, world.sweep_radius().size() ? world.sweep_radius().maxCoeff() : 1.0);
+    const double dq = world.options().resolution / sweep;
+    const double frac = dq / std::max(1e-9, space->getMaximumExtent());
+    space->setLongestValidSegmentFraction(std::clamp(frac, 1e-6, 0.01));
+  }
+
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  auto ctx = std::make_shared<CheckContext>(world);
+  si->setStateValidityChecker(std::make_shared<ValidityChecker>(si, ctx));
+  si->setMotionValidator(std::make_shared<ContinuousMotionValidator>(si, ctx));
+  si->setup();
+
+  auto to_state = [&](const VecX& q) {
+    ob::ScopedState<ob::RealVectorStateSpace> s(space);
+    for (int d = 0; d < n; ++d) s[d] = q[d];
+    return s;
+  };
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->addStartState(to_state(start));
+  auto goal = std::make_shared<ob::GoalStates>(si);
+  for (const VecX& g : goals) goal->addState(to_state(g));
+  pdef->setGoal(goal);
+
+  auto planner = std::make_shared<SeededRRTConnect>(si, derived_seed(seed, 0x27d4eb2fu));
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  RrtRun run;
+  const auto t0 = Clock::now();
+  run.status = planner->solve(ob::timedPlannerTerminationCondition(std::max(solve_s, 1e-3)));
+  run.solve_ms = ms_since(t0);
+  run.tree_states = planner->tree_states();
+  run.exact = run.status == ob::PlannerStatus::EXACT_SOLUTION;
+
+  if (run.status == ob::PlannerStatus::EXACT_SOLUTION ||
+      run.status == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+    og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+    if (simplify && path.getStateCount() > 2) {
+      const auto t1 = Clock::now();
+      SeededSimplifier simplifier(si, derived_seed(seed, 0x165667b1u));
+      const ob::PlannerTerminationCondition ptc =
+          ob::timedPlannerTerminationCondition(std::max(simplify_s, 1e-3));
+      if (full_simplify) {
+        // OMPL's own schedule (vertex reduction, shortcutting, collapsing close vertices,
+        // until no improvement or time is up): the shortest paths, at some cost.
+        simplifier.simplify(path, ptc);
+      } else {
+        // Quick: vertex-to-vertex shortcuts until none applies, one round of shortcutting
+        // between points inside segments, then vertex reduction again.
+        for (int round = 0; round < 20 && !ptc(); ++round)
+          if (!simplifier.reduceVertices(path)) break;
+        if (!ptc()) simplifier.shortcutPath(path);
+        for (int round = 0; round < 20 && !ptc(); ++round)
+          if (!simplifier.reduceVertices(path)) break;
+      }
+      run.simplify_ms = ms_since(t1);
+    }
+    run.path.reserve(path.getStateCount());
+    VecX q(n);
+    for (const ob::State* s : path.getStates()) {
+      CheckContext::copy(s, q);
+      run.path.push_back(q);
+    }
+    // OMPL's path starts at the start state it was given; keep ours bit-exact.
+    if (!run.path.empty()) run.path.front() = start;
+  }
+  run.posture_checks = ctx->data.posture_checks;
+  return run;
+}
+
+StallRecord note_record(int iteration, const VecX& posture, double distance, const std::string& source,
+                        const std::string& note) {
+  StallRecord r;
+  r.iteration = iteration;
+  r.kind = StallKind::no_valid_candidate;
+  r.posture = posture;
+  r.distance = distance;
+  r.intervention = "none";
+  r.source = source;
+  r.effect = note;
+  r.applied = false;
+  return r;
+}
+
+std::string format_ms(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+  return buf;
+}
+
+double distance_to_target(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
+  const KinematicModel& model = problem.world->kinematics();
+  forward_kinematics(model, kin, q);
+  return (kin.frames[resolve_frame(model, problem.end_effector)].p - problem.target).norm();
+}
+
+}  // namespace
+
+// ---- goal postures -----------------------------------------------------------------------
+
+std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
+                                       int max_attempts) {
+  std::vector<VecX> out;
+  if (!problem.world || count <= 0) return out;
+  const CollisionModel& world = *problem.world;
+  const KinematicModel& model = world.kinematics();
+  const int n = model.num_dof();
+  const int frame = resolve_frame(model, problem.end_effector);
+
+  VecX lo, hi;
+  sampling_limits(model, lo, hi);
+  KinematicData kin(model);
+  CollisionData cd(world);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  IkOptions ik;
+  ik.tolerance = std::max(1e-7, 0.25 * problem.tolerance);
+  ik.max_iterations = 200;
+  VecX q0(n);
+  for (int a = 0; a < max_attempts && static_cast<int>(out.size()) < count; ++a) {
+    for (int d = 0; d < n; ++d) q0[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
+    const IkResult r = solve_ik(model, kin, frame, problem.target, q0, ik);
+    if (!r.converged || !model.within_limits(r.q)) continue;
+    if (near_any(out, r.q, kDuplicateTolerance)) continue;
+    if (in_collision(world, cd, r.q)) continue;
+    out.push_back(r.q);
+  }
+  return out;
+}
+
+// ---- RRT-Connect as a planner ------------------------------------------------------------
+
+PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options) {
+  const auto t0 = Clock::now();
+  PlanResult result;
+  result.planner = "rrtconnect";
+  result.status = PlanStatus::stalled;
+  if (!problem.world) throw std::invalid_argument("plan_rrtconnect: problem has no collision world");
+  const CollisionModel& world = *problem.world;
+  const KinematicModel& model = world.kinematics();
+  result.path.push_back(problem.start);
+
+  CollisionData cd(world);
+  KinematicData kin(model);
+  const double d0 = distance_to_target(problem, kin, problem.start);
+  auto give_up = [&](PlanStatus status, const std::string& note, long long checks) {
+    result.status = status;
+    result.stalls.push_back(note_record(result.iterations, problem.start, d0, "rrtconnect", note));
+    result.posture_checks = cd.posture_checks + checks;
+    finish_result(problem, result);
+    result.elapsed_ms = ms_since(t0);
+    return result;
+  };
+
+  if (!model.within_limits(problem.start) || in_collision(world, cd, problem.start))
+    return give_up(PlanStatus::stalled, "start posture collides or is outside the joint limits", 0);
+
+  const std::vector<VecX> goals = sample_goal_postures(problem, options.goal_samples, options.seed);
+  if (goals.empty())
+    return give_up(PlanStatus::stalled,
+                   "no collision-free inverse-kinematics solution at the target", 0);
+
+  const RrtRun run = run_rrtconnect(world, problem.start, goals, options.time_limit, options.simplify,
+                                    /*full_simplify=*/true, options.time_limit, options.seed);
+  result.iterations = static_cast<int>(run.tree_states);
+  if (!run.exact) {
+    if (!run.path.empty()) result.path = run.path;  // approximate: as far as the start tree got
+    return give_up(PlanStatus::limit,
+                   "RRT-Connect found no path in " + format_ms(run.solve_ms) + " (" +
+                       run.status.asString() + ")",
+                   run.posture_checks);
+  }
+  result.path = run.path;
+  result.posture_checks = cd.posture_checks + run.posture_checks;
+  finish_result(problem, result);
+  result.status = result.final_distance <= problem.tolerance ? PlanStatus::reached : PlanStatus::stalled;
+  // As plan_soo: the time includes goal sampling, solving, simplifying and the dense re-check.
+  result.elapsed_ms = ms_since(t0);
+  return result;
+}
+
+// ---- the escape advisor ------------------------------------------------------------------
+
+Intervention EscapeAdvisor::advise(const StallContext& stall) {
+  const auto t0 = Clock::now();
+  const unsigned seed = options_.seed + calls_;
+  ++calls_;
+
+  Intervention none;
+  none.kind = Intervention::Kind::none;
+  none.source = name();
+  if (!stall.problem || !stall.problem->world) {
+    none.note = "no problem given";
+    return none;
+  }
+  const PlanProblem& problem = *stall.problem;
+  const CollisionModel& world = *problem.world;
+  const KinematicModel& model = world.kinematics();
+  const int n = model.num_dof();
+  const double budget_s = std::max(options_.time_limit, 1e-3);
+  auto remaining_s = [&] { return budget_s - ms_since(t0) / 1000.0; };
+
+  CollisionData cd(world);
+  if (stall.posture.size() != n || !model.within_limits(stall.posture) ||
+      in_collision(world, cd, stall.posture)) {
+    none.note = "trapped posture collides or is outside the joint limits";
+    return none;
+  }
+
+  SooOptions soo = stall.options ? *stall.options : SooOptions{};
+  if (stall.step > 0.0) soo.step = stall.step;
+
+  // (b) Postures nearer the target (end effector within half the stalled distance), free, and
+  // from which plain SOO with the step in force reaches the target. Half of the samples are
+  // uniform in the joint limits, half IK towards random points of that ball.
+  auto closer_goals = [&](double deadline_s) {
+    std::vector<VecX> out;
+    const double radius = 0.5 * stall.distance;
+    if (radius <= 0.0) return out;
+    VecX lo, hi;
+    sampling_limits(model, lo, hi);
+    const int frame = resolve_frame(model, problem.end_effector);
+    KinematicData kin(model);
+    std::mt19937 rng(static_cast<std::uint32_t>(derived_seed(seed, 0x3c6ef372u)));
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    IkOptions ik;
+    ik.tolerance = 0.05 * radius;
+    ik.max_iterations = 60;
+    VecX q(n);
+    const int max_attempts = 600;
+    for (int a = 0; a < max_attempts && static_cast<int>(out.size()) < options_.goal_samples; ++a) {
+      if (ms_since(t0) / 1000.0 > deadline_s) break;
+      for (int d = 0; d < n; ++d) q[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
+      if (a % 2 == 1) {
+        Vec3 dir(gauss(rng), gauss(rng), gauss(rng));
+        if (dir.norm() > 0.0) dir.normalize();
+        const Vec3 point = problem.target + dir * radius * std::cbrt(unit(rng));
+        q = solve_ik(model, kin, frame, point, q, ik).q;
+      }
+      if (distance_to_target(problem, kin, q) >= radius) continue;
+      if (!model.within_limits(q) || near_any(out, q, kDuplicateTolerance)) continue;
+      if (in_collision(world, cd, q)) continue;
+      PlanProblem from_here = problem;
+      from_here.start = q;
+      if (plan_soo(from_here, soo, nullptr).status != PlanStatus::reached) continue;
+      out.push_back(q);
+    }
+    return out;
+  };
+
+  std::string tried;
+  for (int phase = 0; phase < 2; ++phase) {
+    std::vector<VecX> goals;
+    std::string kind;
+    if (phase == 0) {
+      goals = sample_goal_postures(problem, options_.goal_samples, seed);
+      kind = "IK postures at the target";
+    } else {
+      if (remaining_s() < 0.25 * budget_s) break;
+      goals = closer_goals(budget_s - 0.5 * remaining_s());
+      kind = "closer postures from which SOO reaches";
+    }
+    if (goals.empty()) {
+      tried += (tried.empty() ? "" : "; ") + std::string("no ") + kind;
+      continue;
+    }
+    const double left = std::max(remaining_s(), 0.1 * budget_s);
+    const RrtRun run = run_rrtconnect(world, stall.posture, goals, 0.8 * left, /*simplify=*/true,
+                                      /*full_simplify=*/false, 0.2 * left, seed);
+    if (!run.exact || run.path.size() < 2) {
+      tried += (tried.empty() ? "" : "; ") + std::string("RRT-Connect to ") +
+               std::to_string(goals.size()) + " " + kind + " failed (" + run.status.asString() + ")";
+      continue;
+    }
+    Intervention iv;
+    iv.kind = Intervention::Kind::follow_postures;
+    iv.postures.assign(run.path.begin() + 1, run.path.end());
+    iv.source = name();
+    iv.note = "RRT-Connect escape, " + std::to_string(iv.postures.size()) + " waypoints, " +
+              format_ms(ms_since(t0)) + " (goals: " + std::to_string(goals.size()) + " " + kind +
+              "; solve " + format_ms(run.solve_ms) + ", simplify " + format_ms(run.simplify_ms) + ")";
+    return iv;
+  }
+  none.note = "no escape found in " + format_ms(ms_since(t0)) + ": " + tried;
+  return none;
+}
+
+}  // namespace manikin

@@ -1,0 +1,932 @@
+// SVG pictures of a planned motion, like the design paper's figures.
+//
+// Written by hand on purpose: SVG is a small, dependency-free text format, and the few
+// primitives a figure needs (polygons, thick round-capped lines for capsules, circles, text)
+// are easier to emit as strings than to pull a graphics library into the build for.
+//
+// What is drawn, back to front, in each view: a faint grid at the tick spacing, the obstacles
+// (boxes as the convex hull of their projection, spheres as circles, meshes as the union of
+// their projected triangles with the silhouette edges outlined), the arm at evenly spaced
+// waypoints (light and translucent) and at the start and end (emphasised), colour going from
+// the start colour to the end colour, the end-effector trace, the target (cross and tolerance
+// circle) and the stall points (red, numbered). A planar robot gets one top view; a spatial one
+// three orthographic views (top x-y, front x-z, side y-z) at one common scale. Coordinates are
+// computed here in pixels (SVG's y axis points down, so world v is flipped), which keeps stroke
+// widths in pixels and capsule widths true to scale.
+#include "manikin/render.hpp"
+
+#include "manikin/kinematics.hpp"
+#include "manikin/robot.hpp"
+#include "manikin/scene.hpp"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace manikin {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+
+// ---- text ---------------------------------------------------------------------------------
+
+// A coordinate or length in pixels, two decimals, trailing zeros trimmed, never "nan"/"inf"
+// (callers skip non-finite geometry; this is the last guard that keeps the file valid).
+std::string num(double v) {
+  if (!std::isfinite(v)) v = 0.0;
+  if (std::abs(v) < 0.005) v = 0.0;  // no "-0"
+  char buf[48];
+  auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 2);
+  std::string s(buf, res.ptr);
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+// Path data: one command letter and its coordinates appended in place (also avoids GCC 12's
+// false -Wrestrict on `"M" + std::string` chains inside loops).
+void path_cmd(std::string& d, char c, double x) {
+  d += c;
+  d += num(x);
+}
+void path_cmd(std::string& d, char c, double x, double y) {
+  path_cmd(d, c, x);
+  d += ',';
+  d += num(y);
+}
+
+// printf-style formatting for labels.
+template <typename... Args>
+std::string fmt(const char* format, Args... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, format, args...);
+  return buf;
+}
+
+// Text content and attribute values: XML's five special characters escaped, control
+// characters (not allowed in XML 1.0) dropped. UTF-8 passes through.
+std::string escape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n') break;
+        out += ch;
+    }
+  }
+  return out;
+}
+
+// Rough width of a text in px for layout (Helvetica-like, average glyph about 0.55 em).
+double text_width(std::string_view text, double font_px) {
+  double n = 0;
+  for (unsigned char ch : text)
+    if ((ch & 0xC0) != 0x80) n += 1;  // count UTF-8 code points
+  return n * font_px * 0.56;
+}
+
+// ---- colour -------------------------------------------------------------------------------
+
+struct Rgb {
+  double r, g, b;
+};
+Rgb mix(const Rgb& a, const Rgb& b, double t) {
+  return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+}
+std::string hex(const Rgb& c) {
+  auto byte = [](double v) { return static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * 255)); };
+  return fmt("#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
+}
+
+// The arm's colour goes from blue (start) through teal to amber (end); stalls are red and the
+// target purple, so that neither is mistaken for a posture.
+const Rgb kStartColour{0.16, 0.35, 0.72};  // blue
+const Rgb kMidColour{0.09, 0.58, 0.56};    // teal
+const Rgb kEndColour{0.87, 0.52, 0.08};    // amber
+Rgb ramp(double t) {
+  return t < 0.5 ? mix(kStartColour, kMidColour, 2 * t) : mix(kMidColour, kEndColour, 2 * t - 1);
+}
+const Rgb kWhite{1, 1, 1};
+const Rgb kBlack{0, 0, 0};
+const char* kStallColour = "#d62728";
+const char* kTargetColour = "#8e24aa";
+const char* kTraceColour = "#222222";
+const char* kObstacleFill = "#c8ccd4";
+// Obstacles at different depths in a view are shaded from darker (far) to lighter (near), so
+// that one in front of another stays visible and the depth order reads at a glance.
+const Rgb kObstacleFar{0.70, 0.73, 0.77};
+const Rgb kObstacleNear{0.87, 0.88, 0.91};
+const char* kObstacleStroke = "#5b6372";
+const char* kFont = "Helvetica, Arial, sans-serif";
+
+// ---- geometry -----------------------------------------------------------------------------
+
+bool finite(const Vec3& p) { return p.allFinite(); }
+
+struct Box3 {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  void add(const Vec3& p, double r = 0.0) {
+    if (!finite(p) || !std::isfinite(r)) return;
+    lo = lo.cwiseMin(p - Vec3::Constant(r));
+    hi = hi.cwiseMax(p + Vec3::Constant(r));
+  }
+  void add(const Box3& b) {
+    if (b.empty()) return;
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  bool empty() const { return !(lo.array() <= hi.array()).all(); }
+};
+
+double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Andrew's monotone chain; counter-clockwise in the plane the points are given in.
+std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross2(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross2(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// The "nice" number 1, 2, 5 x 10^k nearest to x (in ratio).
+double nice_round(double x) {
+  if (!(x > 0) || !std::isfinite(x)) return 1.0;
+  const double p = std::pow(10.0, std::floor(std::log10(x)));
+  double best = p, best_err = std::numeric_limits<double>::infinity();
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    const double err = std::abs(std::log(m * p / x));
+    if (err < best_err) best = m * p, best_err = err;
+  }
+  return best;
+}
+
+// A length in m as a label in cm ("10 cm", "0.5 cm").
+std::string cm_label(double metres, double spacing) {
+  const double cm = metres * 100.0;
+  const double step_cm = spacing * 100.0;
+  int decimals = 0;
+  if (step_cm < 1.0) decimals = std::min(6, static_cast<int>(std::ceil(-std::log10(step_cm) - 1e-9)));
+  std::string s = fmt("%.*f", decimals, cm);
+  if (s.find_first_not_of("-0.") == std::string::npos) s = "0";
+  return s;
+}
+
+std::string distance_label(double metres) {
+  if (!std::isfinite(metres)) return "n/a";
+  if (std::abs(metres) < 1e-5) return "< 0.01 mm";
+  if (std::abs(metres) < 0.001) return fmt("%.2f mm", metres * 1000.0);
+  if (std::abs(metres) < 0.01) return fmt("%.1f mm", metres * 1000.0);
+  return fmt("%.1f cm", metres * 100.0);
+}
+
+// Stall numbers as a short label: runs compressed ("1\u20133,5"), long lists cut to
+// "first\u2026last".
+std::string number_list(std::vector<int> n) {
+  std::sort(n.begin(), n.end());
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < n.size();) {
+    size_t j = i;
+    while (j + 1 < n.size() && n[j + 1] == n[j] + 1) ++j;
+    if (j == i) parts.push_back(std::to_string(n[i]));
+    else if (j == i + 1) parts.push_back(std::to_string(n[i]) + "," + std::to_string(n[j]));
+    else parts.push_back(std::to_string(n[i]) + "\u2013" + std::to_string(n[j]));
+    i = j + 1;
+  }
+  std::string s;
+  for (size_t i = 0; i < parts.size(); ++i) s += (i ? "," : "") + parts[i];
+  if (parts.size() > 3 && !n.empty()) s = std::to_string(n.front()) + "\u2026" + std::to_string(n.back());
+  return s;
+}
+
+// ---- one view -----------------------------------------------------------------------------
+
+struct View {
+  std::string key;   // "top", "front", "side"
+  std::string label; // "top view (x-y)"
+  int u = 0, v = 1;  // world axes drawn right and up
+  double toward = 1; // +1 when the viewer sits on the + side of the third axis, -1 otherwise
+  // layout (px)
+  double x = 0, y = 0;    // panel origin (top-left of its top strip)
+  double fx = 0, fy = 0;  // frame top-left
+  double fw = 0, fh = 0;  // frame size
+  double panel_w = 0, panel_h = 0;
+  // world window: u at the frame's left edge, v at its top edge; pixels per metre
+  double u0 = 0, v1 = 0, u1 = 0, v0 = 0, s = 1;
+
+  Vec2 px(const Vec3& p) const { return {fx + (p[u] - u0) * s, fy + (v1 - p[v]) * s}; }
+  // How near a point is to the viewer (larger: nearer); things are painted far to near.
+  double depth(const Vec3& p) const { return toward * p[3 - u - v]; }
+};
+
+const char* axis_name(int i) { return i == 0 ? "x" : i == 1 ? "y" : "z"; }
+
+// The arm at one posture: world frames after forward kinematics.
+struct PostureDraw {
+  std::vector<Frame> frames;
+  Rgb colour;
+  double opacity = 1.0;
+  std::string role;  // "start", "waypoint", "end"
+};
+
+// An obstacle's world triangles, computed once for all views.
+struct ObstacleDraw {
+  const Obstacle* o = nullptr;
+  std::vector<Vec3> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+
+std::string points_attr(const std::vector<Vec2>& pts) {
+  std::string s;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (i) s += ' ';
+    s += num(pts[i].x()) + "," + num(pts[i].y());
+  }
+  return s;
+}
+
+// Obstacles are painted behind the arm. One that lies nearer to the viewer than the arm is
+// painted again after it as `outline_only`: its outline over the arm shows that the arm
+// passes behind it, without hiding the arm.
+void draw_obstacle(std::string& out, const View& view, const ObstacleDraw& od, const std::string& fill_colour,
+                   bool outline_only) {
+  const Obstacle& o = *od.o;
+  const std::string name = escape(o.name);
+  const std::string fill = outline_only ? "none" : fill_colour;
+  const std::string cls = outline_only ? "obstacle-front" : "obstacle";
+  if (o.kind == Obstacle::Kind::sphere) {
+    const Vec3 c = o.pose.translation();
+    if (!finite(c) || !std::isfinite(o.radius)) return;
+    const Vec2 p = view.px(c);
+    out += "<circle class=\"" + cls + "\" cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" +
+           num(o.radius * view.s) + "\" fill=\"" + fill + "\" stroke=\"" + kObstacleStroke +
+           "\" stroke-width=\"1\"><title>" + name + "</title></circle>\n";
+    return;
+  }
+  std::vector<Vec2> p2;
+  p2.reserve(od.vertices.size());
+  for (const Vec3& p : od.vertices) p2.push_back(finite(p) ? view.px(p) : Vec2(NAN, NAN));
+
+  if (o.kind == Obstacle::Kind::box) {
+    std::vector<Vec2> pts;
+    for (const Vec2& p : p2)
+      if (p.allFinite()) pts.push_back(p);
+    const std::vector<Vec2> hull = convex_hull(pts);
+    if (hull.size() < 3) return;
+    out += "<polygon class=\"" + cls + "\" points=\"" + points_attr(hull) + "\" fill=\"" + fill +
+           "\" stroke=\"" + kObstacleStroke + "\" stroke-width=\"1\" stroke-linejoin=\"round\"><title>" +
+           name + "</title></polygon>\n";
+    return;
+  }
+
+  // Mesh (possibly non-convex): the union of its projected triangles as one path, each
+  // triangle turned counter-clockwise so that the nonzero fill rule fills their union without
+  // holes, then the silhouette: edges between a face turned to the viewer and one turned away
+  // (or seen edge-on), and open boundary edges. Vertices are welded by position first, since
+  // meshes from files often repeat them per triangle.
+  std::map<std::array<double, 3>, int> weld;
+  std::vector<int> id(od.vertices.size());
+  for (size_t i = 0; i < od.vertices.size(); ++i) {
+    const Vec3& p = od.vertices[i];
+    auto [it, inserted] = weld.emplace(std::array<double, 3>{p.x(), p.y(), p.z()}, static_cast<int>(i));
+    id[i] = it->second;
+  }
+  const double area_eps = 1e-6;  // px^2: below this a face is seen edge-on
+  std::string area;
+  // edge (a < b) -> facing signs seen: bit 0 positive, bit 1 negative, bit 2 edge-on; count
+  struct EdgeInfo {
+    int signs = 0;
+    int faces = 0;
+  };
+  std::map<std::pair<int, int>, EdgeInfo> edges;
+  for (const auto& t : od.triangles) {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k)
+      if (t[k] < 0 || t[k] >= static_cast<int>(p2.size()) || !p2[t[k]].allFinite()) ok = false;
+    if (!ok) continue;
+    const Vec2 &a = p2[t[0]], &b = p2[t[1]], &c = p2[t[2]];
+    const double signed_area = cross2(a, b, c);  // which way the face is turned, seen from the viewer
+    const int sign = signed_area > area_eps ? 1 : signed_area < -area_eps ? 2 : 4;
+    if (sign != 4) {
+      const Vec2& second = signed_area > 0 ? b : c;
+      const Vec2& third = signed_area > 0 ? c : b;
+      path_cmd(area, 'M', a.x(), a.y());
+      path_cmd(area, 'L', second.x(), second.y());
+      path_cmd(area, 'L', third.x(), third.y());
+      area += 'Z';
+    }
+    for (int k = 0; k < 3; ++k) {
+      int i0 = id[t[k]], i1 = id[t[(k + 1) % 3]];
+      if (i0 == i1) continue;
+      if (i0 > i1) std::swap(i0, i1);
+      EdgeInfo& e = edges[{i0, i1}];
+      e.signs |= sign;
+      e.faces += 1;
+    }
+  }
+  if (area.empty()) return;
+  std::string outline;
+  for (const auto& [key, e] : edges) {
+    const bool silhouette = e.faces == 1 || (e.signs != 1 && e.signs != 2 && e.signs != 4);
+    if (!silhouette) continue;
+    const Vec2 &a = p2[key.first], &b = p2[key.second];
+    path_cmd(outline, 'M', a.x(), a.y());
+    path_cmd(outline, 'L', b.x(), b.y());
+  }
+  out += "<g class=\"" + cls + "\"><title>" + name + "</title>";
+  if (!outline_only)
+    out += "<path d=\"" + area + "\" fill=\"" + fill + "\" fill-rule=\"nonzero\" stroke=\"none\"/>";
+  if (!outline.empty())
+    out += "<path d=\"" + outline + "\" fill=\"none\" stroke=\"" + kObstacleStroke +
+           "\" stroke-width=\"1\" stroke-linecap=\"round\"/>";
+  out += "</g>\n";
+}
+
+void draw_posture(std::string& out, const View& view, const Robot& robot, const PostureDraw& pd) {
+  const Rgb fill_c = pd.role == "waypoint" ? pd.colour : mix(pd.colour, kWhite, 0.30);
+  const Rgb line_c = mix(pd.colour, kBlack, 0.35);
+  const std::string fill = hex(fill_c), line = hex(line_c);
+  out += "<g class=\"posture " + pd.role + "\"";
+  if (pd.opacity < 1.0) out += " opacity=\"" + fmt("%.2f", pd.opacity) + "\"";
+  out += ">\n";
+
+  // Links, farthest from the viewer first, so that nearer links overlap farther ones.
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t i = 0; i < robot.links.size(); ++i) {
+    const LinkShape& L = robot.links[i];
+    if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
+    const Frame& F = pd.frames[L.frame];
+    const Vec3 c = L.kind == LinkShape::Kind::capsule ? F.apply(0.5 * (L.a + L.b)) : F.apply(L.a);
+    order.emplace_back(view.depth(c), i);
+  }
+  std::stable_sort(order.begin(), order.end());
+
+  for (const auto& [depth, i] : order) {
+    const LinkShape& L = robot.links[i];
+    const Frame& F = pd.frames[L.frame];
+    switch (L.kind) {
+      case LinkShape::Kind::capsule: {
+        const Vec3 a = F.apply(L.a), b = F.apply(L.b);
+        if (!finite(a) || !finite(b)) break;
+        const Vec2 pa = view.px(a), pb = view.px(b);
+        const double w = 2.0 * L.radius * view.s;
+        const std::string coords = "x1=\"" + num(pa.x()) + "\" y1=\"" + num(pa.y()) + "\" x2=\"" + num(pb.x()) +
+                                   "\" y2=\"" + num(pb.y()) + "\"";
+        if (w < 2.0) {
+          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"2\" stroke-linecap=\"round\"/>\n";
+        } else {
+          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"" + num(w + 2.0) +
+                 "\" stroke-linecap=\"round\"/>";
+          out += "<line " + coords + " stroke=\"" + fill + "\" stroke-width=\"" + num(w) +
+                 "\" stroke-linecap=\"round\"/>\n";
+        }
+        break;
+      }
+      case LinkShape::Kind::box: {
+        std::vector<Vec2> pts;
+        for (int k = 0; k < 8; ++k) {
+          const Vec3 corner = L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(),
+                                               (k & 2) ? L.size.y() : -L.size.y(),
+                                               (k & 4) ? L.size.z() : -L.size.z());
+          const Vec3 w = F.apply(corner);
+          if (finite(w)) pts.push_back(view.px(w));
+        }
+        const std::vector<Vec2> hull = convex_hull(pts);
+        if (hull.size() < 2) break;
+        out += "<polygon points=\"" + points_attr(hull) + "\" fill=\"" + fill + "\" stroke=\"" + line +
+               "\" stroke-width=\"1.2\" stroke-linejoin=\"round\"/>\n";
+        break;
+      }
+      case LinkShape::Kind::sphere: {
+        const Vec3 c = F.apply(L.a);
+        if (!finite(c)) break;
+        const Vec2 p = view.px(c);
+        out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" +
+               num(std::max(L.radius * view.s, 1.0)) + "\" fill=\"" + fill + "\" stroke=\"" + line +
+               "\" stroke-width=\"1.2\"/>\n";
+        break;
+      }
+    }
+  }
+
+  // Joints: small open circles at the origin of every moving frame.
+  const KinematicModel& model = robot.model;
+  for (int j = 0; j < model.num_frames() && j < static_cast<int>(pd.frames.size()); ++j) {
+    if (model.dof_of_frame(j) < 0) continue;
+    const Vec3& o = pd.frames[j].p;
+    if (!finite(o)) continue;
+    const Vec2 p = view.px(o);
+    out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"2.4\" fill=\"#ffffff\" stroke=\"" +
+           line + "\" stroke-width=\"1\"/>";
+  }
+  out += "\n</g>\n";
+}
+
+}  // namespace
+
+std::string render_svg(const CollisionModel& world, const PlanProblem& problem, const PlanResult& result,
+                       const SvgOptions& options) {
+  const Robot& robot = world.robot();
+  const KinematicModel& model = robot.model;
+  const Scene& scene = world.scene();
+  const int ndof = model.num_dof();
+  int ee = problem.end_effector >= 0 ? problem.end_effector : model.end_effector();
+  if (ee < 0 || ee >= model.num_frames()) ee = model.num_frames() - 1;
+
+  KinematicData kin(model);
+  auto ee_position = [&](const VecX& q) -> Vec3 {
+    if (q.size() != ndof || !q.allFinite() || ee < 0) return Vec3::Constant(NAN);
+    forward_kinematics(model, kin, q);
+    return kin.frames[ee].p;
+  };
+
+  // ---- what is drawn ----------------------------------------------------------------------
+  std::vector<VecX> path;
+  for (const VecX& q : result.path)
+    if (q.size() == ndof) path.push_back(q);
+  if (path.empty()) {
+    if (problem.start.size() == ndof) path.push_back(problem.start);
+    else if (robot.neutral.size() == ndof) path.push_back(robot.neutral);
+  }
+
+  // The postures drawn: start, `waypoints` evenly spaced ones in between, end.
+  std::vector<size_t> drawn;
+  if (!path.empty()) {
+    const size_t n = path.size();
+    drawn.push_back(0);
+    const int k = std::max(0, options.waypoints);
+    for (int j = 1; j <= k; ++j) {
+      const size_t i = static_cast<size_t>(std::llround(static_cast<double>(j) * (n - 1) / (k + 1)));
+      if (i > drawn.back() && i < n - 1) drawn.push_back(i);
+    }
+    if (n > 1) drawn.push_back(n - 1);
+  }
+  std::vector<PostureDraw> postures;
+  for (size_t m = 0; m < drawn.size(); ++m) {
+    const VecX& q = path[drawn[m]];
+    if (!q.allFinite()) continue;
+    forward_kinematics(model, kin, q);
+    PostureDraw pd;
+    pd.frames = kin.frames;
+    const double t = drawn.size() > 1 ? static_cast<double>(m) / (drawn.size() - 1) : 0.0;
+    pd.colour = ramp(t);
+    const bool is_start = m == 0, is_end = m + 1 == drawn.size() && drawn.size() > 1;
+    pd.role = is_start ? "start" : is_end ? "end" : "waypoint";
+    pd.opacity = (is_start || is_end) ? 1.0 : 0.32;
+    postures.push_back(std::move(pd));
+  }
+
+  std::vector<Vec3> trace;
+  if (!result.end_effector.empty()) {
+    for (const Vec3& p : result.end_effector)
+      if (finite(p)) trace.push_back(p);
+  } else {
+    for (const VecX& q : path) {
+      const Vec3 p = ee_position(q);
+      if (finite(p)) trace.push_back(p);
+    }
+  }
+
+  struct StallDraw {
+    Vec3 p;
+    int number;
+  };
+  std::vector<StallDraw> stalls;
+  for (size_t i = 0; i < result.stalls.size(); ++i) {
+    const Vec3 p = ee_position(result.stalls[i].posture);
+    if (finite(p)) stalls.push_back({p, static_cast<int>(i) + 1});
+  }
+
+  std::vector<ObstacleDraw> obstacles;
+  for (const Obstacle& o : scene.obstacles) {
+    ObstacleDraw od;
+    od.o = &o;
+    if (o.kind != Obstacle::Kind::sphere) obstacle_triangles(o, od.vertices, od.triangles);
+    obstacles.push_back(std::move(od));
+  }
+
+  const bool has_target = finite(problem.target);
+  const double tolerance = std::isfinite(problem.tolerance) ? std::max(problem.tolerance, 0.0) : 0.0;
+
+  // ---- world window -------------------------------------------------------------------------
+  // Everything the motion concerns (arm, trace, target, stalls) is always in view; obstacles
+  // are added, but a huge one (a floor, a wall) is cut at 30 % of the motion's size beyond, so that it
+  // cannot shrink the arm to a speck. The panels clip their content to the frame.
+  Box3 focus;
+  for (const PostureDraw& pd : postures) {
+    for (const Frame& F : pd.frames) focus.add(F.p);
+    for (const LinkShape& L : robot.links) {
+      if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
+      const Frame& F = pd.frames[L.frame];
+      switch (L.kind) {
+        case LinkShape::Kind::capsule: focus.add(F.apply(L.a), L.radius); focus.add(F.apply(L.b), L.radius); break;
+        case LinkShape::Kind::sphere: focus.add(F.apply(L.a), L.radius); break;
+        case LinkShape::Kind::box:
+          for (int k = 0; k < 8; ++k)
+            focus.add(F.apply(L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(), (k & 2) ? L.size.y() : -L.size.y(),
+                                               (k & 4) ? L.size.z() : -L.size.z())));
+          break;
+      }
+    }
+  }
+  for (const Vec3& p : trace) focus.add(p);
+  if (has_target) focus.add(problem.target, tolerance);
+  for (const StallDraw& sd : stalls) focus.add(sd.p);
+  focus.add(model.base().translation());
+
+  Box3 all = focus;
+  for (const ObstacleDraw& od : obstacles) {
+    if (od.o->kind == Obstacle::Kind::sphere) all.add(od.o->pose.translation(), od.o->radius);
+    for (const Vec3& p : od.vertices) all.add(p);
+  }
+  if (all.empty()) all.add(Vec3::Zero(), 0.05);
+  Box3 window = all;
+  if (!focus.empty()) {
+    const double grow = std::max(0.3 * (focus.hi - focus.lo).maxCoeff(), 0.05);
+    window.lo = all.lo.cwiseMax(focus.lo - Vec3::Constant(grow));
+    window.hi = all.hi.cwiseMin(focus.hi + Vec3::Constant(grow));
+  }
+
+  // ---- views and layout ---------------------------------------------------------------------
+  std::vector<View> views;
+  if (robot.planar) {
+    views.push_back({"top", "top view (x\u2013y)", 0, 1, +1});
+  } else {
+    // Right-handed views: from above (+z), from the front (-y, x to the right), from the
+    // side (+x, y to the right).
+    views.push_back({"top", "top view (x\u2013y)", 0, 1, +1});
+    views.push_back({"front", "front view (x\u2013z)", 0, 2, -1});
+    views.push_back({"side", "side view (y\u2013z)", 1, 2, +1});
+  }
+  double extent = 0.0;
+  for (const View& v : views)
+    extent = std::max({extent, window.hi[v.u] - window.lo[v.u], window.hi[v.v] - window.lo[v.v]});
+  if (!(extent > 1e-6)) extent = 0.1;
+
+  const double inner = 14.0;                        // px between content and frame
+  const double view_px = std::max(options.view_size_px, 120.0);
+  const double s = (view_px - 2 * inner) / extent;  // px per m, the same in every view
+  const double tick = nice_round(extent / 5.0);      // m, grid, ticks and scale bar
+  const double min_frame_w = 150.0, min_frame_h = 90.0;
+  const double left_strip = 46.0, top_strip = 24.0, bottom_strip = 38.0, gap = 18.0;
+  const double margin = 16.0;
+
+  // Title and stats.
+  const std::string title = options.title.empty() ? robot.name : options.title;
+  std::string stats = "status: " + to_string(result.status) + "  \u00b7  " + std::to_string(result.iterations) +
+                      " iterations  \u00b7  step " + fmt("%.4g", result.step);
+  bool all_revolute = true;
+  for (int j = 0; j < model.num_frames(); ++j)
+    if (model.joint(j).type == JointType::prismatic) all_revolute = false;
+  if (all_revolute) stats += " rad";
+  stats += "  \u00b7  final distance " + distance_label(result.final_distance);
+  if (!result.stalls.empty())
+    stats += "  \u00b7  " + std::to_string(result.stalls.size()) + (result.stalls.size() == 1 ? " stall" : " stalls");
+  if (!result.planner.empty()) stats += "  \u00b7  planner " + result.planner;
+  const double title_font = 15.0, stats_font = 11.5;
+  const double title_h = 46.0;
+
+  double x = margin;
+  double row_h = 0.0;
+  for (View& v : views) {
+    double ulo = window.lo[v.u], uhi = window.hi[v.u], vlo = window.lo[v.v], vhi = window.hi[v.v];
+    // centre content in frames made larger than it for the labels
+    const double cw = (uhi - ulo) * s + 2 * inner, ch = (vhi - vlo) * s + 2 * inner;
+    // room above the frame for the view's name and the scale bar
+    const double header_w = text_width(v.label, 12) + 24 + tick * s + 8 + text_width(cm_label(tick, tick) + " cm", 11);
+    v.fw = std::max({cw, min_frame_w, header_w});
+    v.fh = std::max(ch, min_frame_h);
+    v.s = s;
+    const double uc = 0.5 * (ulo + uhi), vc = 0.5 * (vlo + vhi);
+    v.u0 = uc - 0.5 * v.fw / s;
+    v.u1 = uc + 0.5 * v.fw / s;
+    v.v1 = vc + 0.5 * v.fh / s;
+    v.v0 = vc - 0.5 * v.fh / s;
+    v.x = x;
+    v.y = margin + title_h;
+    v.fx = x + left_strip;
+    v.fy = v.y + top_strip;
+    v.panel_w = left_strip + v.fw;
+    v.panel_h = top_strip + v.fh + bottom_strip;
+    x += v.panel_w + gap;
+    row_h = std::max(row_h, v.panel_h);
+  }
+  const double panels_w = x - gap - margin;
+  double width = std::max({panels_w, text_width(title, title_font) * 1.05, text_width(stats, stats_font)}) + 2 * margin;
+  // centre the panels if the text is wider
+  const double shift = 0.5 * (width - 2 * margin - panels_w);
+  for (View& v : views) {
+    v.x += shift;
+    v.fx += shift;
+  }
+
+  // Legend, flowed into rows.
+  struct LegendItem {
+    std::string kind, label;
+  };
+  std::vector<LegendItem> legend = {{"start", "start posture"}, {"waypoint", "waypoints"}, {"end", "end posture"},
+                                    {"trace", "end-effector path"}, {"target", "target (tolerance " + distance_label(tolerance) + ")"}};
+  if (!stalls.empty()) legend.push_back({"stall", "stall (local minimum), numbered"});
+  if (!obstacles.empty()) legend.push_back({"obstacle", "obstacle"});
+  const double legend_font = 11.0, swatch_w = 26.0, item_gap = 18.0, legend_row_h = 18.0;
+  struct Placed {
+    double x, y;
+  };
+  std::vector<Placed> placed;
+  {
+    double lx = margin, ly = 0.0;
+    for (const LegendItem& it : legend) {
+      const double w = swatch_w + 6 + text_width(it.label, legend_font);
+      if (lx > margin && lx + w > width - margin) {
+        lx = margin;
+        ly += legend_row_h;
+      }
+      placed.push_back({lx, ly});
+      lx += w + item_gap;
+    }
+  }
+  const double legend_y = margin + title_h + row_h + 10.0;
+  const double legend_h = placed.empty() ? 0.0 : placed.back().y + legend_row_h;
+  const double height = legend_y + legend_h + margin;
+
+  // An id suffix so that several pictures inlined in one HTML page keep their clip paths apart.
+  std::uint32_t h = 2166136261u;
+  auto hash = [&h](std::string_view sv) {
+    for (unsigned char c : sv) h = (h ^ c) * 16777619u;
+  };
+  hash(title);
+  hash(stats);
+  hash(num(width) + num(height));
+  const std::string uid = fmt("%08x", h);
+
+  // ---- emit ---------------------------------------------------------------------------------
+  std::string out;
+  out.reserve(64 * 1024);
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num(width) + "\" height=\"" +
+         num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"" + kFont +
+         "\">\n";
+  out += "<title>" + escape(title) + "</title>\n";
+  out += "<desc>" + escape(stats) + ". Drawn by manikin.</desc>\n";
+  out += "<defs>\n";
+  for (const View& v : views)
+    out += "<clipPath id=\"clip-" + v.key + "-" + uid + "\"><rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) +
+           "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) + "\"/></clipPath>\n";
+  out += "</defs>\n";
+  out += "<rect x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) + "\" fill=\"#ffffff\"/>\n";
+  out += "<text class=\"title\" x=\"" + num(margin) + "\" y=\"" + num(margin + 14) + "\" font-size=\"" +
+         num(title_font) + "\" font-weight=\"bold\" fill=\"#111111\">" + escape(title) + "</text>\n";
+  out += "<text class=\"stats\" x=\"" + num(margin) + "\" y=\"" + num(margin + 33) + "\" font-size=\"" +
+         num(stats_font) + "\" fill=\"#333333\">" + escape(stats) + "</text>\n";
+
+  for (const View& v : views) {
+    out += "<g class=\"view\" id=\"view-" + v.key + "\">\n";
+    // view name and scale bar above the frame
+    out += "<text x=\"" + num(v.fx) + "\" y=\"" + num(v.fy - 8) + "\" font-size=\"12\" font-weight=\"bold\" fill=\"#222222\">" +
+           escape(v.label) + "</text>\n";
+    {
+      const double bar = tick * s;
+      const double bx1 = v.fx + v.fw, bx0 = bx1 - bar, by = v.fy - 9;
+      out += "<g class=\"scale-bar\"><path d=\"M" + num(bx0) + "," + num(by - 3) + "V" + num(by + 3) + "M" + num(bx0) + "," +
+             num(by) + "H" + num(bx1) + "M" + num(bx1) + "," + num(by - 3) + "V" + num(by + 3) +
+             "\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/>";
+      out += "<text x=\"" + num(bx0 - 5) + "\" y=\"" + num(by + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#222222\">" +
+             cm_label(tick, tick) + " cm</text></g>\n";
+    }
+    out += "<rect class=\"frame\" x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" +
+           num(v.fh) + "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
+
+    out += "<g clip-path=\"url(#clip-" + v.key + "-" + uid + ")\">\n";
+    // grid
+    {
+      std::string d;
+      for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+        const double px = v.fx + (k * tick - v.u0) * s;
+        path_cmd(d, 'M', px, v.fy);
+        path_cmd(d, 'V', v.fy + v.fh);
+      }
+      for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+        const double py = v.fy + (v.v1 - k * tick) * s;
+        path_cmd(d, 'M', v.fx, py);
+        path_cmd(d, 'H', v.fx + v.fw);
+      }
+      if (!d.empty()) out += "<path class=\"grid\" d=\"" + d + "\" fill=\"none\" stroke=\"#e6e8ec\" stroke-width=\"1\"/>\n";
+    }
+    // obstacles, farthest first; the outlines of those nearer to the viewer than the arm again after it
+    std::vector<std::pair<double, size_t>> obstacle_order;
+    std::vector<bool> in_front(obstacles.size(), false);
+    {
+      const double arm_depth = v.depth(0.5 * (focus.lo + focus.hi));
+      for (size_t i = 0; i < obstacles.size(); ++i) {
+        Box3 b;
+        if (obstacles[i].o->kind == Obstacle::Kind::sphere) b.add(obstacles[i].o->pose.translation());
+        for (const Vec3& p : obstacles[i].vertices) b.add(p);
+        const double d = b.empty() ? 0.0 : v.depth(0.5 * (b.lo + b.hi));
+        in_front[i] = !robot.planar && !focus.empty() && d > arm_depth + 1e-6;
+        obstacle_order.emplace_back(d, i);
+      }
+      std::stable_sort(obstacle_order.begin(), obstacle_order.end());
+      const double dmin = obstacle_order.empty() ? 0.0 : obstacle_order.front().first;
+      const double dmax = obstacle_order.empty() ? 0.0 : obstacle_order.back().first;
+      for (const auto& [d, i] : obstacle_order) {
+        const std::string fill =
+            dmax - dmin > 1e-6 ? hex(mix(kObstacleFar, kObstacleNear, (d - dmin) / (dmax - dmin))) : kObstacleFill;
+        draw_obstacle(out, v, obstacles[i], fill, false);
+      }
+    }
+    // base of the robot
+    {
+      const Vec3 b = model.base().translation();
+      if (finite(b)) {
+        const Vec2 p = v.px(b);
+        out += "<rect class=\"base\" x=\"" + num(p.x() - 5) + "\" y=\"" + num(p.y() - 5) +
+               "\" width=\"10\" height=\"10\" fill=\"#444444\"/>\n";
+      }
+    }
+    // the arm: waypoints first (light), then the end, then the start on top
+    for (const PostureDraw& pd : postures)
+      if (pd.role == "waypoint") draw_posture(out, v, robot, pd);
+    for (const PostureDraw& pd : postures)
+      if (pd.role == "end") draw_posture(out, v, robot, pd);
+    for (const PostureDraw& pd : postures)
+      if (pd.role == "start") draw_posture(out, v, robot, pd);
+    for (const auto& [d, i] : obstacle_order)
+      if (in_front[i]) draw_obstacle(out, v, obstacles[i], "none", true);
+    // end-effector trace, points closer than half a pixel merged
+    if (trace.size() >= 2) {
+      std::string d;
+      Vec2 last(NAN, NAN);
+      for (size_t i = 0; i < trace.size(); ++i) {
+        const Vec2 p = v.px(trace[i]);
+        if (i > 0 && i + 1 < trace.size() && (p - last).norm() < 0.5) continue;
+        path_cmd(d, d.empty() ? 'M' : 'L', p.x(), p.y());
+        last = p;
+      }
+      out += "<path class=\"trace\" d=\"" + d + "\" fill=\"none\" stroke=\"" + kTraceColour +
+             "\" stroke-width=\"1.4\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n";
+    }
+    // target
+    if (has_target) {
+      const Vec2 p = v.px(problem.target);
+      const double r = tolerance * s, a = 7.0;
+      out += "<g class=\"target\"><circle class=\"target-tol\" cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" +
+             num(r) + "\" fill=\"" + kTargetColour + "\" fill-opacity=\"0.15\" stroke=\"" + kTargetColour +
+             "\" stroke-width=\"1.2\" stroke-dasharray=\"3,2\"/>";
+      out += "<path d=\"M" + num(p.x() - a) + "," + num(p.y() - a) + "L" + num(p.x() + a) + "," + num(p.y() + a) + "M" +
+             num(p.x() - a) + "," + num(p.y() + a) + "L" + num(p.x() + a) + "," + num(p.y() - a) + "\" stroke=\"" +
+             kTargetColour + "\" stroke-width=\"2.2\" stroke-linecap=\"round\"/></g>\n";
+    }
+    // stalls: stalls that fall on (nearly) the same spot in this view share one marker, whose
+    // label lists their numbers; labels go where they overlap no other label and stay inside
+    // the frame.
+    {
+      struct Group {
+        Vec2 p;
+        std::vector<int> numbers;
+      };
+      std::vector<Group> groups;
+      for (const StallDraw& sd : stalls) {
+        const Vec2 p = v.px(sd.p);
+        bool merged = false;
+        for (Group& g : groups)
+          if ((g.p - p).norm() < 10.0) {
+            g.numbers.push_back(sd.number);
+            merged = true;
+            break;
+          }
+        if (!merged) groups.push_back({p, {sd.number}});
+      }
+      struct Rect {
+        double x0, y0, x1, y1;
+      };
+      std::vector<Rect> taken;
+      for (const Group& g : groups) {
+        out += "<g class=\"stall\"><circle cx=\"" + num(g.p.x()) + "\" cy=\"" + num(g.p.y()) + "\" r=\"5.5\" fill=\"" +
+               kStallColour + "\" fill-opacity=\"0.25\" stroke=\"" + kStallColour + "\" stroke-width=\"1.8\"/>";
+        const std::string label = number_list(g.numbers);
+        const double lw = text_width(label, 12) * 1.1, lh = 12;
+        // candidate places: right-above, left-above, right-below, left-below, then farther out
+        const std::array<std::array<double, 2>, 8> offsets = {{{8, -8}, {-8 - lw, -8}, {8, 8 + lh}, {-8 - lw, 8 + lh},
+                                                               {8, -20}, {-8 - lw, -20}, {8, 20 + lh}, {-8 - lw, 20 + lh}}};
+        Rect best{g.p.x() + 8, g.p.y() - 8 - lh, g.p.x() + 8 + lw, g.p.y() - 8};
+        for (const auto& off : offsets) {
+          const Rect r{g.p.x() + off[0], g.p.y() + off[1] - lh, g.p.x() + off[0] + lw, g.p.y() + off[1]};
+          const bool inside = r.x0 >= v.fx + 2 && r.x1 <= v.fx + v.fw - 2 && r.y0 >= v.fy + 2 && r.y1 <= v.fy + v.fh - 2;
+          bool free = inside;
+          for (const Rect& t : taken)
+            if (r.x0 < t.x1 && t.x0 < r.x1 && r.y0 < t.y1 && t.y0 < r.y1) free = false;
+          if (free) {
+            best = r;
+            break;
+          }
+        }
+        taken.push_back(best);
+        out += "<text class=\"stall-label\" x=\"" + num(best.x0) + "\" y=\"" + num(best.y1 - 1) +
+               "\" font-size=\"12\" font-weight=\"bold\" fill=\"" + kStallColour +
+               "\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\">" +
+               escape(label) + "</text></g>\n";
+      }
+    }
+    out += "</g>\n";  // clipped content
+
+    // frame, ticks, tick labels, axis names
+    out += "<rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) +
+           "\" fill=\"none\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+    {
+      std::string d, labels;
+      const double yb = v.fy + v.fh;
+      for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+        const double px = v.fx + (k * tick - v.u0) * s;
+        path_cmd(d, 'M', px, yb);
+        d += "v4";
+        labels += "<text x=\"" + num(px) + "\" y=\"" + num(yb + 15) + "\" text-anchor=\"middle\">" +
+                  cm_label(k * tick, tick) + "</text>";
+      }
+      for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+        const double py = v.fy + (v.v1 - k * tick) * s;
+        path_cmd(d, 'M', v.fx, py);
+        d += "h-4";
+        labels += "<text x=\"" + num(v.fx - 6) + "\" y=\"" + num(py + 3.5) + "\" text-anchor=\"end\">" +
+                  cm_label(k * tick, tick) + "</text>";
+      }
+      out += "<path d=\"" + d + "\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+      out += "<g class=\"ticks\" font-size=\"10\" fill=\"#444444\">" + labels + "</g>\n";
+      const double ax = v.fx + 0.5 * v.fw, ay = yb + 31;
+      out += "<text x=\"" + num(ax) + "\" y=\"" + num(ay) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\">" +
+             std::string(axis_name(v.u)) + " (cm)</text>\n";
+      const double lx = v.fx - 34, ly = v.fy + 0.5 * v.fh;
+      out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\" transform=\"rotate(-90 " +
+             num(lx) + " " + num(ly) + ")\">" + std::string(axis_name(v.v)) + " (cm)</text>\n";
+    }
+    out += "</g>\n";  // view
+  }
+
+  // legend
+  out += "<g class=\"legend\" font-size=\"" + num(legend_font) + "\" fill=\"#222222\">\n";
+  for (size_t i = 0; i < legend.size(); ++i) {
+    const double lx = placed[i].x, ly = legend_y + placed[i].y, cy = ly + 9;
+    const std::string& kind = legend[i].kind;
+    const double x0 = lx + 2, x1 = lx + swatch_w - 2;
+    if (kind == "start" || kind == "end" || kind == "waypoint") {
+      const Rgb c = kind == "start" ? kStartColour : kind == "end" ? kEndColour : kMidColour;
+      const std::string fill = hex(kind == "waypoint" ? c : mix(c, kWhite, 0.30));
+      const std::string line = hex(mix(c, kBlack, 0.35));
+      out += "<g" + std::string(kind == "waypoint" ? " opacity=\"0.32\"" : "") + "><line x1=\"" + num(x0 + 3) + "\" y1=\"" +
+             num(cy) + "\" x2=\"" + num(x1 - 3) + "\" y2=\"" + num(cy) + "\" stroke=\"" + line +
+             "\" stroke-width=\"8\" stroke-linecap=\"round\"/><line x1=\"" + num(x0 + 3) + "\" y1=\"" + num(cy) +
+             "\" x2=\"" + num(x1 - 3) + "\" y2=\"" + num(cy) + "\" stroke=\"" + fill +
+             "\" stroke-width=\"6\" stroke-linecap=\"round\"/></g>";
+    } else if (kind == "trace") {
+      out += "<path d=\"M" + num(x0) + "," + num(cy + 3) + "Q" + num(0.5 * (x0 + x1)) + "," + num(cy - 7) + " " + num(x1) +
+             "," + num(cy + 1) + "\" fill=\"none\" stroke=\"" + kTraceColour + "\" stroke-width=\"1.4\"/>";
+    } else if (kind == "target") {
+      const double cx = 0.5 * (x0 + x1), a = 5;
+      out += "<circle cx=\"" + num(cx) + "\" cy=\"" + num(cy) + "\" r=\"6\" fill=\"" + kTargetColour +
+             "\" fill-opacity=\"0.15\" stroke=\"" + kTargetColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"3,2\"/>";
+      out += "<path d=\"M" + num(cx - a) + "," + num(cy - a) + "L" + num(cx + a) + "," + num(cy + a) + "M" + num(cx - a) +
+             "," + num(cy + a) + "L" + num(cx + a) + "," + num(cy - a) + "\" stroke=\"" + kTargetColour +
+             "\" stroke-width=\"2\" stroke-linecap=\"round\"/>";
+    } else if (kind == "stall") {
+      out += "<circle cx=\"" + num(0.5 * (x0 + x1)) + "\" cy=\"" + num(cy) + "\" r=\"5.5\" fill=\"" + kStallColour +
+             "\" fill-opacity=\"0.25\" stroke=\"" + kStallColour + "\" stroke-width=\"1.8\"/>";
+    } else if (kind == "obstacle") {
+      out += "<rect x=\"" + num(x0) + "\" y=\"" + num(cy - 6) + "\" width=\"" + num(x1 - x0) + "\" height=\"12\" fill=\"" +
+             kObstacleFill + "\" stroke=\"" + kObstacleStroke + "\" stroke-width=\"1\"/>";
+    }
+    out += "<text x=\"" + num(lx + swatch_w + 6) + "\" y=\"" + num(cy + 4) + "\">" + escape(legend[i].label) + "</text>\n";
+  }
+  out += "</g>\n</svg>\n";
+  return out;
+}
+
+}  // namespace manikin
