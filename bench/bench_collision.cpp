@@ -1,7 +1,8 @@
 // One collision check of a posture, one continuous check of a 0.1 rad step, and the smallest
 // distance, for the design paper's two robots in small scenes, with the same questions put
-// directly to FCL run alongside as the peer (every link against every obstacle, no bounding-box
-// culling, each step of a motion checked at the resolution).
+// directly to FCL run alongside as the peer: the same FCL shapes (boxes, capsules, triangle
+// prisms as convex polytopes) and GJK solver, but every link against every obstacle with no
+// bounding-box culling, and each motion checked posture by posture at the resolution.
 //
 //   build/bin/bench_collision [--benchmark_filter=scara]
 //
@@ -67,6 +68,14 @@ struct DirectFcl {
       } else if (o.kind == Obstacle::Kind::sphere) {
         g = std::make_shared<fcl::Sphered>(o.radius);
         T = to_fcl(Frame::from_pose(o.pose));
+      } else if (o.convex) {
+        // The same convex polytope the collision world builds for a triangle prism.
+        auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
+        for (const Vec3& v : o.vertices) verts->push_back(v);
+        auto faces = std::make_shared<std::vector<int>>();
+        for (const auto& t : o.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
+        g = std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
+        T = to_fcl(Frame::from_pose(o.pose));
       } else {
         std::vector<Vec3> v;
         std::vector<std::array<int, 3>> t;
@@ -110,6 +119,7 @@ struct DirectFcl {
     for (const auto& l : links)
       for (const auto& o : obstacles) {
         fcl::CollisionRequestd request;
+        request.gjk_solver_type = fcl::GST_INDEP;  // the solver the collision world uses
         fcl::CollisionResultd result;
         if (fcl::collide(l.get(), o.get(), request, result) > 0) return true;
       }
@@ -121,6 +131,7 @@ struct DirectFcl {
     for (const auto& l : links)
       for (const auto& o : obstacles) {
         fcl::DistanceRequestd request;
+        request.gjk_solver_type = fcl::GST_INDEP;
         fcl::DistanceResultd result;
         const double d = fcl::distance(l.get(), o.get(), request, result);
         best = std::min(best, std::max(d, 0.0));  // FCL gives -1 on overlap

@@ -10,11 +10,13 @@
 // Per scene and planner:
 //   soo         the scenario's SOO settings, scripted interventions removed (deterministic: the
 //               N runs only time it);
+//   soo-scripted  only on scenes with scripted interventions: SOO with them (the paper's manual
+//               help, deterministic);
 //   soo-auto    SOO with the automatic escape advisor and nothing scripted, escape seed varied;
 //   rrtconnect  OMPL RRT-Connect with path simplification, seed varied.
 // Columns: success (reached the target and the path passed the planner's own dense re-check),
-// median and max of the planner's elapsed_ms (which includes that re-check) and the median of
-// the time without it, medians over the successful runs of the joint-space path length (sum of
+// median and max of the planner's elapsed_ms (planning only; the dense re-check is timed apart
+// as verify_ms), the median process CPU time of the planning, medians over the successful runs of the joint-space path length (sum of
 // |dq|, rad) and of the end-effector path length (cm, measured along the densely interpolated
 // joint-space path, so that long straight joint segments count the curve the hand draws), and
 // re-check failures: reported collision-free but failing path_is_free at half the resolution.
@@ -51,10 +53,9 @@ struct Run {
   bool reached = false;
   bool collision_free = false;
   bool recheck_failed = false;  // reported collision-free, fails at half the resolution
-  double elapsed_ms = 0.0;      // as the planner reports it (dense re-check included)
-  double plan_ms = 0.0;         // without the dense re-check
-  double cpu_ms = 0.0;          // process CPU time of the planner call (robust to a busy machine)
-  double cpu_plan_ms = 0.0;     // the same without the dense re-check
+  double elapsed_ms = 0.0;      // planning, as the planner reports it (re-check excluded)
+  double verify_ms = 0.0;       // the planner's dense re-check (finish_result)
+  double cpu_ms = 0.0;          // process CPU time of the planning (robust to a busy machine)
   double joint_length = 0.0;    // rad
   double ee_length = 0.0;       // m
   int stalls = 0;
@@ -66,8 +67,7 @@ struct PlannerRow {
   int successes = 0;
   int reached_not_free = 0;     // reached, but the planner's own re-check found a collision
   int recheck_failures = 0;
-  double median_ms = 0.0, max_ms = 0.0, median_plan_ms = 0.0;
-  double median_cpu_ms = 0.0, median_cpu_plan_ms = 0.0;
+  double median_ms = 0.0, max_ms = 0.0, median_cpu_ms = 0.0, median_verify_ms = 0.0;
   double median_joint = std::numeric_limits<double>::quiet_NaN();
   double median_ee_cm = std::numeric_limits<double>::quiet_NaN();
   double median_stalls = 0.0;
@@ -88,10 +88,6 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // CPU time of this process (all its threads), ms: on a machine shared with other jobs it
@@ -136,13 +132,15 @@ Run run_once(const Scenario& scenario, const CollisionModel& world, const Collis
   Run r;
   const double c0 = cpu_now_ms();
   const PlanResult res = plan_scenario(scenario, world, planner);
-  r.cpu_ms = cpu_now_ms() - c0;
+  const double call_cpu_ms = cpu_now_ms() - c0;
   r.reached = res.status == PlanStatus::reached;
   r.collision_free = res.collision_free;
   r.elapsed_ms = res.elapsed_ms;
+  r.verify_ms = res.verify_ms;
   r.stalls = static_cast<int>(res.stalls.size());
 
-  // The share of elapsed_ms spent in the planner's own dense re-check (finish_result).
+  // The CPU time of the call includes the planner's dense re-check (finish_result): time that
+  // again on the same path and take it off.
   PlanProblem problem;
   problem.world = &world;
   problem.start = scenario.start;
@@ -150,11 +148,9 @@ Run run_once(const Scenario& scenario, const CollisionModel& world, const Collis
   problem.tolerance = scenario.tolerance;
   PlanResult copy;
   copy.path = res.path;
-  const auto t0 = std::chrono::steady_clock::now();
   const double c1 = cpu_now_ms();
   finish_result(problem, copy);
-  r.cpu_plan_ms = std::max(0.0, r.cpu_ms - (cpu_now_ms() - c1));
-  r.plan_ms = std::max(0.0, res.elapsed_ms - ms_since(t0));
+  r.cpu_ms = std::max(0.0, call_cpu_ms - (cpu_now_ms() - c1));
 
   CollisionData data(fine);
   if (res.collision_free && !path_is_free(fine, data, res.path)) r.recheck_failed = true;
@@ -167,12 +163,11 @@ PlannerRow summarise(const std::string& planner, const std::vector<Run>& runs) {
   PlannerRow row;
   row.planner = planner;
   row.runs = static_cast<int>(runs.size());
-  std::vector<double> ms, plan_ms, cpu, cpu_plan, joint, ee, stalls;
+  std::vector<double> ms, cpu, verify, joint, ee, stalls;
   for (const Run& r : runs) {
     ms.push_back(r.elapsed_ms);
-    plan_ms.push_back(r.plan_ms);
     cpu.push_back(r.cpu_ms);
-    cpu_plan.push_back(r.cpu_plan_ms);
+    verify.push_back(r.verify_ms);
     stalls.push_back(r.stalls);
     row.max_ms = std::max(row.max_ms, r.elapsed_ms);
     if (r.recheck_failed) ++row.recheck_failures;
@@ -184,9 +179,8 @@ PlannerRow summarise(const std::string& planner, const std::vector<Run>& runs) {
     }
   }
   row.median_ms = median(ms);
-  row.median_plan_ms = median(plan_ms);
   row.median_cpu_ms = median(cpu);
-  row.median_cpu_plan_ms = median(cpu_plan);
+  row.median_verify_ms = median(verify);
   row.median_joint = median(joint);
   row.median_ee_cm = median(ee);
   row.median_stalls = median(stalls);
@@ -262,12 +256,13 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
 #endif
     << ".\n\n";
   o << "Each scene's planners share one collision world (its resolution below). `soo`: the scenario's "
-       "SOO step, scripted interventions removed, deterministic; `soo-auto`: SOO with the automatic "
+       "SOO step, scripted interventions removed, deterministic; `soo-scripted` (only on scenes that "
+       "script interventions): SOO with the scenario's own scripted interventions; `soo-auto`: SOO with the automatic "
        "escape advisor only, escape seed varied per run; `rrtconnect`: OMPL RRT-Connect with path "
        "simplification, seed varied per run. Success: reached the target and the path passed the "
-       "planner's own dense re-check. Times: `elapsed_ms` as the planner reports it (median, max over all "
-       "runs; it includes the dense re-check), and the median without the re-check; CPU ms: the "
-       "process CPU time of the same call, which a busy machine inflates less than wall time. Path lengths: "
+       "planner's own dense re-check. Times over all runs: `elapsed_ms` as the planner reports it (planning "
+       "only), median and max; the median process CPU time of the same planning, which a busy machine "
+       "inflates less than wall time; and the median of the planner's dense re-check (`verify_ms`). Path lengths: "
        "medians over the successful runs; joint space as the sum of |dq| (rad), end effector (cm) along "
        "the densely interpolated path. Re-check failures: paths reported collision-free that fail "
        "`path_is_free` at half the resolution.\n\n";
@@ -279,19 +274,20 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
     }
     o << s.name << ": robot " << s.robot << " (" << s.dof << " DOF), SOO step " << num(s.step, 4)
       << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm.\n\n";
-    o << "| planner | success | median ms | max ms | median ms w/o re-check | median CPU ms | median CPU ms "
-         "w/o re-check | joint path (rad) | EE path (cm) | median stalls | re-check failures |\n";
-    o << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    o << "| planner | success | median ms | max ms | median CPU ms | re-check ms | joint path (rad) "
+         "| EE path (cm) | median stalls | re-check failures |\n";
+    o << "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const PlannerRow& r : s.rows) {
       o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
       if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
-      o << " | " << ms(r.median_ms) << " | " << ms(r.max_ms) << " | " << ms(r.median_plan_ms) << " | "
-        << ms(r.median_cpu_ms) << " | " << ms(r.median_cpu_plan_ms) << " | " << num(r.median_joint, 3) << " | " << num(r.median_ee_cm, 1) << " | " << num(r.median_stalls, 1) << " | "
+      o << " | " << ms(r.median_ms) << " | " << ms(r.max_ms) << " | " << ms(r.median_cpu_ms) << " | "
+        << ms(r.median_verify_ms) << " | " << num(r.median_joint, 3) << " | " << num(r.median_ee_cm, 1) << " | " << num(r.median_stalls, 1) << " | "
         << r.recheck_failures << " |\n";
     }
     o << "\n";
-    for (const char* p : {"soo", "soo-auto"}) {
-      const std::string line = comparison(s, p, p == std::string("soo") ? "SOO" : "SOO-auto");
+    for (const char* p : {"soo", "soo-scripted", "soo-auto"}) {
+      const std::string label = p == std::string("soo") ? "SOO" : (p == std::string("soo-auto") ? "SOO-auto" : "SOO-scripted");
+      const std::string line = comparison(s, p, label);
       if (!line.empty()) o << "- " << line << "\n";
     }
     o << "\n";
@@ -301,16 +297,14 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
 
 std::string csv(const std::vector<SceneReport>& scenes) {
   std::ostringstream o;
-  o << "scene,planner,runs,successes,success_rate,median_ms,max_ms,median_ms_without_recheck,"
-       "median_cpu_ms,median_cpu_ms_without_recheck,"
+  o << "scene,planner,runs,successes,success_rate,median_ms,max_ms,median_cpu_ms,median_recheck_ms,"
        "median_joint_path_rad,median_ee_path_cm,median_stalls,reached_with_collision,recheck_failures\n";
   auto field = [](double v) { return std::isnan(v) ? std::string() : num(v, 6); };
   for (const SceneReport& s : scenes)
     for (const PlannerRow& r : s.rows)
       o << s.label << "," << r.planner << "," << r.runs << "," << r.successes << ","
         << num(r.runs ? static_cast<double>(r.successes) / r.runs : 0.0, 3) << "," << field(r.median_ms) << ","
-        << field(r.max_ms) << "," << field(r.median_plan_ms) << "," << field(r.median_cpu_ms) << ","
-        << field(r.median_cpu_plan_ms) << "," << field(r.median_joint) << ","
+        << field(r.max_ms) << "," << field(r.median_cpu_ms) << "," << field(r.median_verify_ms) << "," << field(r.median_joint) << ","
         << field(r.median_ee_cm) << "," << field(r.median_stalls) << "," << r.reached_not_free << ","
         << r.recheck_failures << "\n";
   return o.str();
@@ -363,10 +357,12 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-write", write, "print only, write no files");
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "print every run to stderr");
-  std::vector<std::string> planners = {"soo", "soo-auto", "rrtconnect"};
-  app.add_option("--planners", planners, "planners to run (comma-separated)")
+  std::vector<std::string> planners = {"soo", "soo-scripted", "soo-auto", "rrtconnect"};
+  app.add_option("--planners", planners,
+                 "planners to run (comma-separated; soo-scripted: SOO with the scenario's own scripted "
+                 "interventions, only on scenes that have some)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"soo", "soo-auto", "rrtconnect"}));
+      ->check(CLI::IsMember({"soo", "soo-scripted", "soo-auto", "rrtconnect"}));
   CLI11_PARSE(app, argc, argv);
 
   const fs::path root = MANIKIN_SOURCE_DIR;
@@ -385,7 +381,8 @@ int main(int argc, char** argv) {
     std::cerr << report.label << ":";
     try {
       Scenario base = load_scenario(path.string());
-      base.interventions.clear();  // no scripted help for any planner
+      const std::vector<ScriptedAction> script = base.interventions;
+      base.interventions.clear();  // no scripted help, except for soo-scripted
       report.name = base.name.empty() ? path.stem().string() : base.name;
       report.robot = base.robot.name;
       report.dof = base.robot.model.num_dof();
@@ -396,16 +393,21 @@ int main(int argc, char** argv) {
       half.resolution *= 0.5;
       const CollisionModel fine(base.robot, base.scene, half);
       check_scenario_world(base, world);
-      for (const std::string& planner : planners) {
-        std::cerr << " " << planner << std::flush;
+      for (const std::string& row : planners) {
+        const bool scripted = row == "soo-scripted";
+        if (scripted && script.empty()) continue;
+        const std::string planner = scripted ? "soo" : row;
+        std::cerr << " " << row << std::flush;
         std::vector<Run> results;
         {
           Scenario s = base;  // one untimed warm-up run (caches, OMPL's first-use set-up)
+          if (scripted) s.interventions = script;
           s.escape.seed = s.rrt.seed = seed + 100000u;
           (void)plan_scenario(s, world, planner);
         }
         for (int i = 0; i < runs; ++i) {
           Scenario s = base;
+          if (scripted) s.interventions = script;
           s.escape.seed = seed + static_cast<unsigned>(i);
           s.rrt.seed = seed + static_cast<unsigned>(i);
           s.rrt.simplify = true;
@@ -413,12 +415,12 @@ int main(int argc, char** argv) {
           if (verbose) {
             const Run& r = results.back();
             std::fprintf(stderr, "\n  %s seed %u: %s%s, %.3f ms (CPU %.3f), joint %.3f rad, EE %.1f cm, %d stalls%s",
-                         planner.c_str(), seed + static_cast<unsigned>(i), r.reached ? "reached" : "not reached",
+                         row.c_str(), seed + static_cast<unsigned>(i), r.reached ? "reached" : "not reached",
                          r.collision_free ? "" : " (path collides)", r.elapsed_ms, r.cpu_ms, r.joint_length,
                          100.0 * r.ee_length, r.stalls, r.recheck_failed ? ", FAILS the half-resolution re-check" : "");
           }
         }
-        report.rows.push_back(summarise(planner, results));
+        report.rows.push_back(summarise(row, results));
       }
     } catch (const std::exception& e) {
       report.error = e.what();

@@ -380,8 +380,8 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
     result.status = status;
     result.stalls.push_back(note_record(result.iterations, problem.start, d0, "rrtconnect", note));
     result.posture_checks = cd.posture_checks + checks;
-    finish_result(problem, result);
     result.elapsed_ms = ms_since(t0);
+    finish_result(problem, result);
     return result;
   };
 
@@ -405,10 +405,10 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
   }
   result.path = run.path;
   result.posture_checks = cd.posture_checks + run.posture_checks;
+  // As plan_soo: planning time (goal sampling, solving, simplifying), not the dense re-check.
+  result.elapsed_ms = ms_since(t0);
   finish_result(problem, result);
   result.status = result.final_distance <= problem.tolerance ? PlanStatus::reached : PlanStatus::stalled;
-  // As plan_soo: the time includes goal sampling, solving, simplifying and the dense re-check.
-  result.elapsed_ms = ms_since(t0);
   return result;
 }
 

@@ -1,0 +1,16 @@
+# The design paper's Figs 11 and 12: the obstacles sit between the end effector and the
+# target. With step 0.08 rad the greedy walk is trapped in front of them (a posture comes
+# back: a local minimum); with step 0.1 rad it passes.
+#   manikin plan examples/paper/scara-local-minimum.yaml              -> stalled (Fig 11)
+#   manikin plan examples/paper/scara-local-minimum.yaml --step 0.1   -> reached (Fig 12)
+name: scara-local-minimum
+description: SCARA 20-20-25 cm; step 0.08 rad stalls in a local minimum, 0.1 rad passes
+units: {length: cm, angle: deg}
+robot: {preset: scara3r, links: [20, 20, 25], width: 2, thickness: 2}
+start: [-20, 30, 30]
+target: [40, 41, 0]
+tolerance: 2
+obstacles:
+  - {type: box, name: block, center: [55, 25, 0], size: [5, 4, 4], rotation: [0, 0, -140]}
+  - {type: triangle, name: triangle, vertices: [[43, 27], [54, 25], [50, 32]], thickness: 4}
+planner: {algorithm: soo, step: 0.08 rad, resolution: 0.2}

@@ -1,0 +1,168 @@
+#include "manikin/collision.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace manikin;
+
+namespace {
+constexpr double cm = 0.01;
+constexpr double deg = pi / 180;
+
+Robot scara() { return make_scara3r(20 * cm, 10 * cm, 20 * cm, 2 * cm, 2 * cm); }
+
+// Distance from point p to segment a-b.
+double point_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+}  // namespace
+
+TEST(Collision, BoxAgainstScaraLinks) {
+  Scene s;
+  s.obstacles.push_back(make_box("block", Vec3(30 * cm, 0, 0), Vec3(4 * cm, 4 * cm, 4 * cm)));
+  CollisionModel world(scara(), s);
+  CollisionData data(world);
+  EXPECT_TRUE(in_collision(world, data, Vec3(0, 0, 0)));          // stretched along x: through the block
+  EXPECT_FALSE(in_collision(world, data, Vec3(pi / 2, 0, 0)));    // pointing along y
+  EXPECT_TRUE(in_collision(world, data, Vec3(0, 0, pi / 2)));     // link 3 turned up from x = 30 cm: inside
+}
+
+TEST(Collision, DistanceToSphereMatchesGeometry) {
+  // 3-DOF arm with capsule links; a sphere obstacle; compare with point-segment distances.
+  const double r_link = 2 * cm, r_sph = 5 * cm;
+  const Robot arm = make_arm3dof(40 * cm, 30 * cm, r_link);
+  Scene s;
+  const Vec3 c(30 * cm, 40 * cm, 10 * cm);
+  s.obstacles.push_back(make_sphere("ball", c, r_sph));
+  CollisionModel world(arm, s);
+  CollisionData data(world);
+  KinematicData kin(arm.model);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  int compared = 0;
+  for (int t = 0; t < 200; ++t) {
+    const Vec3 q(u(rng), u(rng), u(rng));
+    forward_kinematics(arm.model, kin, q);
+    const double d_upper = point_segment(c, kin.frames[1].p, kin.frames[2].p);
+    const double d_fore = point_segment(c, kin.frames[2].p, kin.frames[3].p);
+    const double expect = std::min(d_upper, d_fore) - r_link - r_sph;
+    const double got = min_distance(world, data, q);
+    if (expect > 1e-3) {
+      EXPECT_NEAR(got, expect, 1e-4) << "posture " << t;
+      EXPECT_FALSE(in_collision(world, data, q));
+      ++compared;
+    } else if (expect < -1e-3) {
+      EXPECT_EQ(got, 0.0);
+      EXPECT_TRUE(in_collision(world, data, q));
+    }
+  }
+  EXPECT_GT(compared, 50);
+}
+
+TEST(Collision, MotionThroughThinWallIsCaught) {
+  // A 1 cm wall between two free postures: the straight motion sweeps the arm through it.
+  Scene s;
+  s.obstacles.push_back(make_box("wall", Vec3(35 * cm, 0, 0), Vec3(1 * cm, 20 * cm, 5 * cm),
+                                 Eigen::AngleAxisd(0.0, Vec3::UnitZ()).toRotationMatrix()));
+  CollisionOptions opt;
+  opt.resolution = 0.5 * cm;
+  CollisionModel world(scara(), s, opt);
+  CollisionData data(world);
+  const Vec3 q0(-60 * deg, 0, 0), q1(60 * deg, 0, 0);
+  ASSERT_FALSE(in_collision(world, data, q0));
+  ASSERT_FALSE(in_collision(world, data, q1));
+  EXPECT_FALSE(motion_is_free(world, data, q0, q1));
+  EXPECT_FALSE(path_is_free(world, data, {q0, q1}));
+  // Far from the wall, one motion is free.
+  EXPECT_TRUE(motion_is_free(world, data, Vec3(100 * deg, 0, 0), Vec3(160 * deg, 0, 0)));
+}
+
+TEST(Collision, ConservativeMotionAgreesWithDenseCheck) {
+  // Random scenes and motions: whenever motion_is_free says free, a check at a quarter of the
+  // resolution finds no contact either.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  int free_count = 0, blocked = 0;
+  for (int scene = 0; scene < 20; ++scene) {
+    Scene s;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 c((u(rng) * 80 - 40) * cm, (u(rng) * 80 - 40) * cm, 0);
+      s.obstacles.push_back(make_box("b" + std::to_string(k), c, Vec3(2 + 6 * u(rng), 2 + 6 * u(rng), 4) * cm,
+                                     Eigen::AngleAxisd(u(rng) * pi, Vec3::UnitZ()).toRotationMatrix()));
+      const Vec3 t((u(rng) * 80 - 40) * cm, (u(rng) * 80 - 40) * cm, 0);
+      s.obstacles.push_back(make_triangle_prism("t" + std::to_string(k), t, t + Vec3(6 * cm, 1 * cm, 0),
+                                                t + Vec3(2 * cm, 5 * cm, 0), 4 * cm));
+    }
+    CollisionOptions fine, coarse;
+    coarse.resolution = 0.4 * cm;
+    fine.resolution = 0.1 * cm;
+    CollisionModel world(scara(), s, coarse), check(scara(), s, fine);
+    CollisionData data(world), cdata(check);
+    for (int m = 0; m < 50; ++m) {
+      const Vec3 q0((u(rng) * 2 - 1) * pi, (u(rng) * 2 - 1) * 2.5, (u(rng) * 2 - 1) * 2.5);
+      const Vec3 q1 = q0 + Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      if (in_collision(world, data, q0)) continue;
+      if (motion_is_free(world, data, q0, q1)) {
+        ++free_count;
+        EXPECT_TRUE(path_is_free(check, cdata, {q0, q1})) << "scene " << scene << " motion " << m;
+      } else {
+        ++blocked;
+      }
+    }
+  }
+  EXPECT_GT(free_count, 100);
+  EXPECT_GT(blocked, 20);
+}
+
+TEST(Collision, SweepBoundCoversEveryPoint) {
+  // No point of a link moves further than resolution * intervals along a motion's sub-interval.
+  const Robot arm = make_arm3dof(40 * cm, 30 * cm, 2 * cm);
+  CollisionOptions opt;
+  opt.resolution = 1 * cm;
+  CollisionModel world(arm, Scene{}, opt);
+  KinematicData a(arm.model), b(arm.model);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int t = 0; t < 100; ++t) {
+    const Vec3 q0(u(rng), u(rng), u(rng)), q1 = q0 + 0.5 * Vec3(u(rng), u(rng), u(rng));
+    const int n = motion_intervals(world, q0, q1);
+    for (int k = 0; k < n; ++k) {
+      forward_kinematics(arm.model, a, q0 + (q1 - q0) * (double(k) / n));
+      forward_kinematics(arm.model, b, q0 + (q1 - q0) * (double(k + 1) / n));
+      // The hand tip (forearm end plus radius along the axis) is the farthest point.
+      const Vec3 tip_a = a.frames[3].apply(Vec3(2 * cm, 0, 0)), tip_b = b.frames[3].apply(Vec3(2 * cm, 0, 0));
+      EXPECT_LE((tip_a - tip_b).norm(), opt.resolution * 1.0001);
+    }
+  }
+}
+
+TEST(Collision, SelfCollisionOfNonAdjacentLinks) {
+  // Folded SCARA: link 3 crosses link 1 (they do not share a joint).
+  Robot r = scara();
+  CollisionOptions opt;
+  opt.self_collision = true;
+  CollisionModel world(r, Scene{}, opt);
+  CollisionData data(world);
+  const Vec3 folded(0, 150 * deg, 150 * deg);
+  EXPECT_TRUE(in_collision(world, data, folded));
+  EXPECT_FALSE(in_collision(world, data, Vec3(0, 30 * deg, 30 * deg)));
+  CollisionModel no_self(r, Scene{});
+  CollisionData d2(no_self);
+  EXPECT_FALSE(in_collision(no_self, d2, folded));
+}
+
+TEST(Collision, MeshObstacleUsesBvh) {
+  // A non-convex mesh (two separate triangles far apart, as one mesh): the arm passes between.
+  std::vector<Vec3> v = {{30 * cm, 10 * cm, -5 * cm}, {30 * cm, 30 * cm, -5 * cm}, {30 * cm, 20 * cm, 5 * cm},
+                         {30 * cm, -10 * cm, -5 * cm}, {30 * cm, -30 * cm, -5 * cm}, {30 * cm, -20 * cm, 5 * cm}};
+  Scene s;
+  s.obstacles.push_back(make_mesh("two_plates", v, {{0, 1, 2}, {3, 4, 5}}));
+  CollisionModel world(scara(), s);
+  CollisionData data(world);
+  EXPECT_FALSE(in_collision(world, data, Vec3(0, 0, 0)));            // through the gap at y = 0
+  EXPECT_TRUE(in_collision(world, data, Vec3(30 * deg, 0, 0)));  // crosses x = 30 cm at y = 17 cm: a plate
+}
