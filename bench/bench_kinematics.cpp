@@ -1,6 +1,8 @@
-// Forward kinematics of every frame of 3-, 7- and 28-joint MDH serial chains, with a plain
-// Eigen implementation of the same chains run alongside as the peer (the ratio is the point),
-// and the geometric Jacobian of the 28-joint chain's last frame.
+// Forward kinematics of every frame of 3-, 7- and 28-joint MDH serial chains, with two Eigen
+// implementations of the same chains run alongside as peers (the ratio is the point): the
+// straightforward one (four elementary transforms per joint from AngleAxis rotations) and one
+// that builds each row's constant part once. Also the geometric Jacobian of the 28-joint
+// chain's last frame, and the batched sine/cosine on its own.
 //
 //   build/bin/bench_kinematics [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 //
@@ -11,6 +13,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -82,8 +85,58 @@ struct PlainEigenChain {
   }
 };
 
+// A stronger Eigen peer: the constant part Rot(x, alpha) Trans(x, d) of each row is built once,
+// so a call computes only theta's sine and cosine and two Isometry products per joint.
+struct PrecomputedEigenChain {
+  struct Row {
+    Eigen::Isometry3d fixed;
+    double theta, r;
+    int antecedent;
+  };
+  std::vector<Row, Eigen::aligned_allocator<Row>> rows;
+  std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> frames;
+
+  explicit PrecomputedEigenChain(const std::vector<MdhJoint>& joints) {
+    for (const MdhJoint& J : joints) {
+      Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+      F.rotate(Eigen::AngleAxisd(J.alpha, Eigen::Vector3d::UnitX()));
+      F.translate(Eigen::Vector3d(J.d, 0.0, 0.0));
+      rows.push_back(Row{F, J.theta, J.r, J.antecedent});
+    }
+    frames.resize(rows.size(), Eigen::Isometry3d::Identity());
+  }
+
+  void forward_kinematics(const VecX& q) {
+    for (size_t j = 0; j < rows.size(); ++j) {
+      const Row& row = rows[j];
+      const double th = row.theta + q[static_cast<Eigen::Index>(j)];
+      const double c = std::cos(th), s = std::sin(th);
+      Eigen::Isometry3d V = Eigen::Isometry3d::Identity();
+      V.linear() << c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0;
+      V.translation() << 0.0, 0.0, row.r;
+      frames[j] = (row.antecedent < 0 ? row.fixed : frames[row.antecedent] * row.fixed) * V;
+    }
+  }
+};
+
 constexpr unsigned kChainSeed = 20240611u;
 constexpr unsigned kPostureSeed = 7u;
+
+// The peers must compute the same frames as forward_kinematics (or the ratio means nothing).
+template <class Chain>
+bool agrees_with_ours(Chain& chain, const std::vector<MdhJoint>& joints, const std::vector<VecX>& ring) {
+  const KinematicModel model(joints);
+  KinematicData data(model);
+  for (const VecX& q : ring) {
+    manikin::forward_kinematics(model, data, q);
+    chain.forward_kinematics(q);
+    for (size_t j = 0; j < joints.size(); ++j)
+      if (!data.frames[j].R.isApprox(chain.frames[j].linear(), 1e-9) ||
+          (data.frames[j].p - chain.frames[j].translation()).norm() > 1e-9)
+        return false;
+  }
+  return true;
+}
 
 void BM_ForwardKinematics(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
@@ -101,8 +154,31 @@ void BM_ForwardKinematics(benchmark::State& state) {
 
 void BM_ForwardKinematicsPlainEigen(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  PlainEigenChain chain(random_chain(n, kChainSeed + n));
+  const std::vector<MdhJoint> joints = random_chain(n, kChainSeed + n);
+  PlainEigenChain chain(joints);
   const std::vector<VecX> ring = posture_ring(n, kPostureSeed + n);
+  if (!agrees_with_ours(chain, joints, ring)) {
+    state.SkipWithError("the Eigen peer computes different frames");
+    return;
+  }
+  unsigned i = 0;
+  for (auto _ : state) {
+    chain.forward_kinematics(ring[i++ & (kRing - 1)]);
+    benchmark::DoNotOptimize(chain.frames.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["frames"] = n;
+}
+
+void BM_ForwardKinematicsPrecomputedEigen(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const std::vector<MdhJoint> joints = random_chain(n, kChainSeed + n);
+  PrecomputedEigenChain chain(joints);
+  const std::vector<VecX> ring = posture_ring(n, kPostureSeed + n);
+  if (!agrees_with_ours(chain, joints, ring)) {
+    state.SkipWithError("the Eigen peer computes different frames");
+    return;
+  }
   unsigned i = 0;
   for (auto _ : state) {
     chain.forward_kinematics(ring[i++ & (kRing - 1)]);
@@ -162,6 +238,7 @@ void BM_SincosBatch28(benchmark::State& state) {
 
 BENCHMARK(BM_ForwardKinematics)->Arg(3)->Arg(7)->Arg(28);
 BENCHMARK(BM_ForwardKinematicsPlainEigen)->Arg(3)->Arg(7)->Arg(28);
+BENCHMARK(BM_ForwardKinematicsPrecomputedEigen)->Arg(3)->Arg(7)->Arg(28);
 BENCHMARK(BM_Jacobian28);
 BENCHMARK(BM_ForwardKinematicsAndJacobian28);
 BENCHMARK(BM_SincosBatch28);

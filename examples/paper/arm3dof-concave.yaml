@@ -8,10 +8,10 @@ name: arm3dof-concave
 description: 3-DOF arm 40/30 cm, a V of two triangles; step 0.1 rad is locked inside, 0.06 rad escapes
 units: {length: cm, angle: deg}
 robot: {preset: arm3dof, links: [40, 30], radius: 2.5}
-start: [-10, 5, 110]
-target: [5, -36, 14]
+start: [25, 20, 105]
+target: [50, -18, 28]
 tolerance: 2
 obstacles:
-  - {type: triangle, name: wing_left, vertices: [[12, -26, 28], [16, -21, 13], [11, -14, 23]], thickness: 1}
-  - {type: triangle, name: wing_right, vertices: [[12, -26, 28], [16, -21, 13], [23, -23, 23]], thickness: 1}
+  - {type: triangle, name: wing_left, vertices: [[35, -5, 40], [32, -3, 27], [18, -2, 37]], thickness: 1}
+  - {type: triangle, name: wing_right, vertices: [[35, -5, 40], [32, -3, 27], [29, 10, 37]], thickness: 1}
 planner: {algorithm: soo, step: 0.1 rad, resolution: 0.2}

@@ -111,7 +111,7 @@ void place_links(const CollisionModel& model, CollisionData& data) {
 bool pair_collides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   if (!a.getAABB().overlap(b.getAABB())) return false;
   fcl::CollisionRequestd request;
-  request.gjk_solver_type = fcl::GST_INDEP;  // FCL's own GJK: faster than libccd here
+  request.gjk_solver_type = fcl::GST_LIBCCD;  // measured faster than GST_INDEP on these scenes
   fcl::CollisionResultd result;
   return fcl::collide(&a, &b, request, result) > 0;
 }
@@ -133,7 +133,7 @@ bool frames_collide(const CollisionModel& model, CollisionData& data) {
 // Exact distance of two objects; 0 when they touch.
 double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   fcl::DistanceRequestd request;
-  request.gjk_solver_type = fcl::GST_INDEP;
+  request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::DistanceResultd result;
   const double d = fcl::distance(&a, &b, request, result);
   if (d <= 1e-12) return 0.0;
