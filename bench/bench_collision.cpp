@@ -119,7 +119,7 @@ struct DirectFcl {
     for (const auto& l : links)
       for (const auto& o : obstacles) {
         fcl::CollisionRequestd request;
-        request.gjk_solver_type = fcl::GST_INDEP;  // the solver the collision world uses
+        request.gjk_solver_type = fcl::GST_LIBCCD;  // the solver the collision world uses
         fcl::CollisionResultd result;
         if (fcl::collide(l.get(), o.get(), request, result) > 0) return true;
       }
@@ -131,7 +131,7 @@ struct DirectFcl {
     for (const auto& l : links)
       for (const auto& o : obstacles) {
         fcl::DistanceRequestd request;
-        request.gjk_solver_type = fcl::GST_INDEP;
+        request.gjk_solver_type = fcl::GST_LIBCCD;
         fcl::DistanceResultd result;
         const double d = fcl::distance(l.get(), o.get(), request, result);
         best = std::min(best, std::max(d, 0.0));  // FCL gives -1 on overlap

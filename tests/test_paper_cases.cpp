@@ -56,9 +56,13 @@ TEST(PaperCases, ThreeScarasReachByDifferentPaths) {
     EXPECT_TRUE(r.stalls.empty());
     traces.push_back(r.end_effector);
   }
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      if (i != j) EXPECT_GT(directed_hausdorff(traces[i], traces[j]), 0.03) << i << " vs " << j;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i != j) {
+        EXPECT_GT(directed_hausdorff(traces[i], traces[j]), 0.03) << i << " vs " << j;
+      }
+    }
+  }
 }
 
 TEST(PaperCases, ObstaclesObstructTheDirectPath) {

@@ -180,6 +180,14 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
 std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
                                        int max_attempts = 400);
 
+// The end effector's positions along a path, each straight joint-space segment cut so that
+// no point of the robot moves more than `spacing` (m; <= 0: the world's resolution) within a
+// piece. The true hand trace of a path whose waypoints are far apart (RRT-Connect), for
+// pictures and path lengths.
+std::vector<Vec3> end_effector_trace(const CollisionModel& world, const std::vector<VecX>& path,
+                                     int end_effector = -1, double spacing = 0.0);
+double polyline_length(const std::vector<Vec3>& points);
+
 // Fills end_effector, final_distance, collision_free for a result whose path is set.
 void finish_result(const PlanProblem& problem, PlanResult& result);
 

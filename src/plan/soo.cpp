@@ -335,6 +335,33 @@ void finish_result(const PlanProblem& problem, PlanResult& result) {
   result.verify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+std::vector<Vec3> end_effector_trace(const CollisionModel& world, const std::vector<VecX>& path,
+                                     int end_effector, double spacing) {
+  const KinematicModel& km = world.kinematics();
+  const int ee = end_effector < 0 ? km.end_effector() : end_effector;
+  const double res = world.options().resolution;
+  const double scale = spacing > 0.0 ? res / spacing : 1.0;  // intervals at `spacing`
+  KinematicData kin(km);
+  std::vector<Vec3> out;
+  if (path.empty()) return out;
+  forward_kinematics(km, kin, path.front());
+  out.push_back(kin.frames[ee].p);
+  for (size_t i = 1; i < path.size(); ++i) {
+    const int n = std::max(1, static_cast<int>(std::ceil(motion_intervals(world, path[i - 1], path[i]) * scale)));
+    for (int k = 1; k <= n; ++k) {
+      forward_kinematics(km, kin, path[i - 1] + (static_cast<double>(k) / n) * (path[i] - path[i - 1]));
+      out.push_back(kin.frames[ee].p);
+    }
+  }
+  return out;
+}
+
+double polyline_length(const std::vector<Vec3>& points) {
+  double s = 0.0;
+  for (size_t i = 1; i < points.size(); ++i) s += (points[i] - points[i - 1]).norm();
+  return s;
+}
+
 // ---- advisors ---------------------------------------------------------------------------
 
 Intervention ScriptedAdvisor::advise(const StallContext& stall) {
@@ -365,7 +392,10 @@ Intervention StepScheduleAdvisor::advise(const StallContext& stall) {
 
 std::string ChainAdvisor::name() const {
   std::string s;
-  for (const auto& a : advisors_) s += (s.empty() ? "" : "+") + a->name();
+  for (const auto& a : advisors_) {
+    if (!s.empty()) s += '+';
+    s += a->name();
+  }
   return s;
 }
 

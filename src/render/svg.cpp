@@ -507,15 +507,17 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     postures.push_back(std::move(pd));
   }
 
+  // The hand's true trace: segments between far-apart waypoints (RRT-Connect) are curves.
   std::vector<Vec3> trace;
-  if (!result.end_effector.empty()) {
-    for (const Vec3& p : result.end_effector)
+  bool path_ok = !path.empty();
+  for (const VecX& q : path)
+    if (q.size() != model.num_dof() || !q.allFinite()) path_ok = false;
+  if (path_ok) {
+    for (const Vec3& p : end_effector_trace(world, path, ee, 0.005))
       if (finite(p)) trace.push_back(p);
   } else {
-    for (const VecX& q : path) {
-      const Vec3 p = ee_position(q);
+    for (const Vec3& p : result.end_effector)
       if (finite(p)) trace.push_back(p);
-    }
   }
 
   struct StallDraw {
@@ -605,11 +607,14 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
   // Title and stats.
   const std::string title = options.title.empty() ? robot.name : options.title;
   std::string stats = "status: " + to_string(result.status) + "  \u00b7  " + std::to_string(result.iterations) +
-                      " iterations  \u00b7  step " + fmt("%.4g", result.step);
-  bool all_revolute = true;
-  for (int j = 0; j < model.num_frames(); ++j)
-    if (model.joint(j).type == JointType::prismatic) all_revolute = false;
-  if (all_revolute) stats += " rad";
+                      " iterations";
+  if (result.step > 0.0) {  // SOO runs; RRT-Connect has no step
+    stats += "  \u00b7  step " + fmt("%.4g", result.step);
+    bool all_revolute = true;
+    for (int j = 0; j < model.num_frames(); ++j)
+      if (model.joint(j).type == JointType::prismatic) all_revolute = false;
+    if (all_revolute) stats += " rad";
+  }
   stats += "  \u00b7  final distance " + distance_label(result.final_distance);
   if (!result.stalls.empty())
     stats += "  \u00b7  " + std::to_string(result.stalls.size()) + (result.stalls.size() == 1 ? " stall" : " stalls");
