@@ -22,6 +22,11 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(MANIKIN_WARNINGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 at -O3 reports false -Wrestrict warnings inside libstdc++ for "literal" + std::string
+  # (GCC bug 105329); every other warning stays on.
+  list(APPEND MANIKIN_WARNINGS -Wno-restrict)
+endif()
 
 # The library: one folder per concept under src/, public headers in include/manikin/.
 file(GLOB MANIKIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*/*.cpp)

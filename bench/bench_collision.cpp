@@ -126,12 +126,12 @@ struct DirectFcl {
     return false;
   }
 
-  double distance() const {
+  double distance(fcl::GJKSolverType solver = fcl::GST_LIBCCD) const {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& l : links)
       for (const auto& o : obstacles) {
         fcl::DistanceRequestd request;
-        request.gjk_solver_type = fcl::GST_LIBCCD;
+        request.gjk_solver_type = solver;
         fcl::DistanceResultd result;
         const double d = fcl::distance(l.get(), o.get(), request, result);
         best = std::min(best, std::max(d, 0.0));  // FCL gives -1 on overlap
@@ -316,11 +316,26 @@ void bench_distance(benchmark::State& state, const Case& c, Impl impl) {
   CollisionData data(m);
   DirectFcl peer(m.robot(), m.scene());
   manikin::KinematicData kin(m.kinematics());
-  for (const VecX& q : c.free)
-    if (std::abs(manikin::min_distance(m, data, q) - peer_min_distance(m, kin, peer, q)) > 1e-6) {
+  // Accuracy against FCL's other GJK (GST_INDEP, which matches exact polygon distances on the
+  // planar scene): how many ring postures min_distance puts further from the obstacles than
+  // that, and by how much at worst (a clearance that is too large is unsafe for conservative
+  // advancement).
+  int over = 0;
+  double worst = 0.0;
+  for (const VecX& q : c.free) {
+    const double ours = manikin::min_distance(m, data, q);
+    if (std::abs(ours - peer_min_distance(m, kin, peer, q)) > 1e-6) {
       state.SkipWithError("the two implementations disagree on a distance");
       return;
     }
+    const double indep = peer.distance(fcl::GST_INDEP);  // peer is placed at q
+    if (ours > indep + 1e-5) {
+      ++over;
+      worst = std::max(worst, ours - indep);
+    }
+  }
+  state.counters["over_indep"] = over;
+  state.counters["worst_over_mm"] = 1e3 * worst;
   unsigned i = 0;
   for (auto _ : state) {
     const VecX& q = c.free[i++ % kRing];

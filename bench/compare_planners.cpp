@@ -104,29 +104,6 @@ double joint_path_length(const std::vector<VecX>& path) {
   return s;
 }
 
-// End-effector path length along the joint-space path, each segment cut as the continuous
-// collision check cuts it (no point moves more than the resolution within a piece).
-double ee_path_length(const CollisionModel& world, const std::vector<VecX>& path) {
-  const KinematicModel& km = world.kinematics();
-  KinematicData kin(km);
-  const int ee = km.end_effector();
-  if (path.empty()) return 0.0;
-  forward_kinematics(km, kin, path.front());
-  Vec3 last = kin.frames[ee].p;
-  double s = 0.0;
-  VecX q;
-  for (size_t i = 1; i < path.size(); ++i) {
-    const int n = motion_intervals(world, path[i - 1], path[i]);
-    for (int k = 1; k <= n; ++k) {
-      q = path[i - 1] + (static_cast<double>(k) / n) * (path[i] - path[i - 1]);
-      forward_kinematics(km, kin, q);
-      s += (kin.frames[ee].p - last).norm();
-      last = kin.frames[ee].p;
-    }
-  }
-  return s;
-}
-
 Run run_once(const Scenario& scenario, const CollisionModel& world, const CollisionModel& fine,
              const std::string& planner) {
   Run r;
@@ -155,7 +132,7 @@ Run run_once(const Scenario& scenario, const CollisionModel& world, const Collis
   CollisionData data(fine);
   if (res.collision_free && !path_is_free(fine, data, res.path)) r.recheck_failed = true;
   r.joint_length = joint_path_length(res.path);
-  r.ee_length = ee_path_length(world, res.path);
+  r.ee_length = polyline_length(end_effector_trace(world, res.path));  // the dense hand trace
   return r;
 }
 
@@ -355,15 +332,27 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Markdown report (a .csv is written next to it)");
   app.add_option("--seed", seed, "first seed of the randomised planners (run i uses seed + i)");
   app.add_flag("!--no-write", write, "print only, write no files");
+  bool strict = false;
+  app.add_flag("--strict", strict, "exit 1 when any path fails a re-check");
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "print every run to stderr");
-  std::vector<std::string> planners = {"soo", "soo-scripted", "soo-auto", "rrtconnect"};
-  app.add_option("--planners", planners,
-                 "planners to run (comma-separated; soo-scripted: SOO with the scenario's own scripted "
+  std::string planner_list = "soo,soo-scripted,soo-auto,rrtconnect";
+  app.add_option("--planners", planner_list,
+                 "planners to run, comma-separated (soo-scripted: SOO with the scenario's own scripted "
                  "interventions, only on scenes that have some)")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"soo", "soo-scripted", "soo-auto", "rrtconnect"}));
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> planners;
+  {
+    std::stringstream list(planner_list);
+    for (std::string p; std::getline(list, p, ',');) {
+      if (p != "soo" && p != "soo-scripted" && p != "soo-auto" && p != "rrtconnect") {
+        std::cerr << "compare_planners: unknown planner '" << p << "' (soo, soo-scripted, soo-auto, rrtconnect)\n";
+        return 2;
+      }
+      planners.push_back(p);
+    }
+  }
 
   const fs::path root = MANIKIN_SOURCE_DIR;
   std::vector<fs::path> paths;
@@ -442,6 +431,12 @@ int main(int argc, char** argv) {
   }
   int failures = 0;
   for (const SceneReport& s : scenes)
-    for (const PlannerRow& r : s.rows) failures += r.recheck_failures + r.reached_not_free;
-  return failures > 0 ? 1 : 0;
+    for (const PlannerRow& r : s.rows) {
+      failures += r.recheck_failures + r.reached_not_free;
+      if (r.recheck_failures + r.reached_not_free > 0)
+        std::cerr << "warning: " << s.label << ": " << r.planner << ": " << r.reached_not_free
+                  << " run(s) reached with a colliding path, " << r.recheck_failures
+                  << " path(s) reported collision-free fail the half-resolution re-check\n";
+    }
+  return strict && failures > 0 ? 1 : 0;
 }

@@ -6,7 +6,6 @@ packages=(
   libeigen3-dev libfcl-dev libompl-dev libboost-filesystem-dev libboost-system-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  librsvg2-bin
 )
 missing=()
 for p in "${packages[@]}"; do
