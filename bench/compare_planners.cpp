@@ -16,10 +16,11 @@
 //   rrtconnect  OMPL RRT-Connect with path simplification, seed varied.
 // Columns: success (reached the target and the path passed the planner's own dense re-check),
 // median and max of the planner's elapsed_ms (planning only; the dense re-check is timed apart
-// as verify_ms), the median process CPU time of the planning, medians over the successful runs of the joint-space path length (sum of
-// |dq|, rad) and of the end-effector path length (cm, measured along the densely interpolated
-// joint-space path, so that long straight joint segments count the curve the hand draws), and
-// re-check failures: reported collision-free but failing path_is_free at half the resolution.
+// as verify_ms), the median process CPU time of the planning, medians over the successful runs
+// of the joint-space path length (sum of |dq|, rad) and of the end-effector path length (cm,
+// along end_effector_trace, so that long straight joint segments count the curve the hand
+// draws), and re-check failures: reported collision-free but failing path_is_free at half the
+// resolution.
 #include "manikin/scenario.hpp"
 
 #include <CLI/CLI.hpp>
@@ -332,6 +333,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Markdown report (a .csv is written next to it)");
   app.add_option("--seed", seed, "first seed of the randomised planners (run i uses seed + i)");
   app.add_flag("!--no-write", write, "print only, write no files");
+  double step_override = 0.0;
+  app.add_option("--step", step_override, "SOO step (rad) for every scene instead of each scenario's own")
+      ->check(CLI::PositiveNumber);
   bool strict = false;
   app.add_flag("--strict", strict, "exit 1 when any path fails a re-check");
   bool verbose = false;
@@ -372,6 +376,7 @@ int main(int argc, char** argv) {
       Scenario base = load_scenario(path.string());
       const std::vector<ScriptedAction> script = base.interventions;
       base.interventions.clear();  // no scripted help, except for soo-scripted
+      if (step_override > 0.0) base.soo.step = step_override;
       report.name = base.name.empty() ? path.stem().string() : base.name;
       report.robot = base.robot.name;
       report.dof = base.robot.model.num_dof();

@@ -69,11 +69,7 @@ int run_plan(const PlanArgs& a) {
   check_scenario_world(s, world);
   const PlanResult result = plan_scenario(s, world, planner);
 
-  PlanProblem problem;
-  problem.world = &world;
-  problem.start = s.start;
-  problem.target = s.target;
-  problem.tolerance = s.tolerance;
+  const PlanProblem problem = make_problem(s, world);
   SvgOptions svg_options;
   svg_options.title = s.name + " (" + result.planner + ")";
   const nlohmann::json json = result_to_json(s, result);

@@ -58,6 +58,9 @@ ScriptedAction parse_intervention(const Scenario& scenario, const std::string& y
 // located at the start posture.
 void check_scenario_world(const Scenario& scenario, const CollisionModel& world);
 
+// The planning question of a scenario in a collision world built from it.
+PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world);
+
 // Runs the scenario's planner (or `planner` when non-empty: soo | soo-auto | rrtconnect),
 // with the scenario's interventions as scripted advice for soo and soo-auto.
 PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world,

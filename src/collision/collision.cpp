@@ -294,10 +294,12 @@ int motion_intervals(const CollisionModel& model, const VecX& q0, const VecX& q1
 // Conservative advancement, link by link: at a checked posture link i has clearance c_i (a
 // lower bound), and along the motion no point of link i moves more than D_i per unit of the
 // motion's parameter s (D = link sweep bounds times |q1 - q0|). No contact can happen before s
-// has advanced by min_i 0.9 c_i / D_i (self pairs: c / (D_a + D_b)), so the next check is that
-// far on, or one resolution of the fastest link, whichever is further. Between two checks no
-// point moves more than the resolution unless the clearances prove the span free; far from
-// obstacles one check covers the whole step.
+// has advanced by min_i 0.9 c_i / D_i (self pairs: c / (D_a + D_b)): that span is proven free
+// and the next check is at its end. Where the clearances prove less than one resolution step,
+// the next check is the next point of the resolution grid s = k / n, n = motion_intervals: the
+// very postures that path_is_free checks. So every grid posture is either checked or proven
+// free, a motion accepted here always passes the dense re-check, and between two checks no
+// point moves more than the resolution unless the clearances prove the span free.
 bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX& q0,
                     const VecX& q1) {
   constexpr double kSafety = 0.9;  // margin on the clearance for the distance solver's tolerance
@@ -308,9 +310,10 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
   const int nl = static_cast<int>(D.sweep.size());
   const double fastest = nl ? D.sweep.maxCoeff() : 0.0;
   if (fastest <= 0.0) return !in_collision(model, data, q1);
-  const double res_step = model.options().resolution / fastest;  // in units of s
+  const int n = motion_intervals(model, q0, q1);
   const bool self = model.options().self_collision;
   double s = 0.0;
+  int k = 0;  // the last grid point at or before s
   D.q.resize(q0.size());
   for (;;) {
     const VecX* clear = nullptr;
@@ -330,7 +333,7 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
       }
       clear = &D.clearance;
     }
-    if (s >= 1.0) return true;
+    if (k >= n) return true;
     double safe = std::numeric_limits<double>::infinity();
     for (int i = 0; i < nl; ++i)
       if (D.sweep[i] > 0.0) safe = std::min(safe, kSafety * (*clear)[i] / D.sweep[i]);
@@ -340,7 +343,14 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
         if (v > 0.0) safe = std::min(safe, kSafety * (*clear)[nl + static_cast<long>(p)] / v);
       }
     if (s + safe >= 1.0) return true;
-    s = std::min(1.0, s + std::max(safe, res_step));
+    const double grid_next = static_cast<double>(k + 1) / n;
+    if (s + safe > grid_next) {
+      s += safe;  // proven free up to here; grid points passed on the way need no check
+      while (k < n && static_cast<double>(k + 1) / n <= s) ++k;
+    } else {
+      ++k;
+      s = static_cast<double>(k) / n;  // bit-identical to path_is_free's sample
+    }
   }
 }
 

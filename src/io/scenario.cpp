@@ -876,16 +876,21 @@ void check_scenario_world(const Scenario& scenario, const CollisionModel& world)
                          std::string(world.options().self_collision ? " or with the robot itself" : ""));
 }
 
-PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
-  const std::string name = planner.empty() ? scenario.planner : planner;
-  if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
-    throw InputError("unknown planner '" + shorten(name) + "'" + suggestion(name, kPlanners));
+PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = scenario.start;
   problem.target = scenario.target;
   problem.tolerance = scenario.tolerance;
   problem.end_effector = -1;
+  return problem;
+}
+
+PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
+  const std::string name = planner.empty() ? scenario.planner : planner;
+  if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
+    throw InputError("unknown planner '" + shorten(name) + "'" + suggestion(name, kPlanners));
+  const PlanProblem problem = make_problem(scenario, world);
 
   PlanResult result;
   if (name == "rrtconnect") {
