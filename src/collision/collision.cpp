@@ -111,7 +111,7 @@ void place_links(const CollisionModel& model, CollisionData& data) {
 bool pair_collides(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   if (!a.getAABB().overlap(b.getAABB())) return false;
   fcl::CollisionRequestd request;
-  request.gjk_solver_type = fcl::GST_LIBCCD;  // measured faster than GST_INDEP on these scenes
+  request.gjk_solver_type = fcl::GST_LIBCCD;  // exact here, and faster than GST_INDEP
   fcl::CollisionResultd result;
   return fcl::collide(&a, &b, request, result) > 0;
 }
@@ -133,7 +133,11 @@ bool frames_collide(const CollisionModel& model, CollisionData& data) {
 // Exact distance of two objects; 0 when they touch.
 double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
   fcl::DistanceRequestd request;
-  request.gjk_solver_type = fcl::GST_LIBCCD;
+  // FCL's own GJK for distances: libccd's overstates the distance between a box and a convex
+  // polytope (by up to centimetres; bench_collision counts it), and conservative advancement
+  // needs a distance that is never too large. libccd stays for the yes/no collision test,
+  // where it is exact and about 4x faster.
+  request.gjk_solver_type = fcl::GST_INDEP;
   fcl::DistanceResultd result;
   const double d = fcl::distance(&a, &b, request, result);
   if (d <= 1e-12) return 0.0;

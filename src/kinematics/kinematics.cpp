@@ -79,7 +79,7 @@ KinematicData::KinematicData(const KinematicModel& model)
 // ---- batched sine and cosine -------------------------------------------------------------
 // Range reduction by pi/2 in three parts (Cody and Waite), then the minimax polynomials of
 // fdlibm's __kernel_sin/__kernel_cos (Sun Microsystems, 1993) on [-pi/4, pi/4]. The loop is
-// branch-free so that the compiler can vectorise it.
+// branch-free so that the compiler can vectorise it. The quadrant fits an int32 for |x| < 3e9.
 namespace {
 constexpr double kTwoOverPi = 6.36619772367581382433e-01;
 constexpr double kPio2_1 = 1.57079632673412561417e+00;   // first 33 bits of pi/2
@@ -102,7 +102,7 @@ void sincos_batch(const double* x, double* s, double* c, int n) {
     const double z = r * r;
     const double sr = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
     const double cr = 1.0 - 0.5 * z + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-    const auto k = static_cast<std::int64_t>(kd);
+    const auto k = static_cast<std::int32_t>(kd);  // int32: keeps the loop vectorisable
     const bool swap = (k & 1) != 0;
     const double sin_abs = swap ? cr : sr;
     const double cos_abs = swap ? sr : cr;
