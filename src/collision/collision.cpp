@@ -317,9 +317,20 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
   const int n = motion_intervals(model, q0, q1);
   const bool self = model.options().self_collision;
   double s = 0.0;
-  int k = 0;  // the last grid point at or before s
+  int k = 0;           // the last grid point at or before s
+  bool near = false;   // clearance proved less than a grid step: plain tests from here on
   D.q.resize(q0.size());
   for (;;) {
+    if (near) {
+      // Close to an obstacle a distance query rarely proves more than the next grid point, and
+      // costs several collision tests: walk the grid with the exact test alone.
+      ++k;
+      D.q = q0 + (static_cast<double>(k) / n) * (q1 - q0);
+      forward_kinematics(km, data.kin, D.q);
+      if (frames_collide(model, data)) return false;
+      if (k >= n) return true;
+      continue;
+    }
     const VecX* clear = nullptr;
     if (s == 0.0 && D.cache_valid && D.cached_q.size() == q0.size() && D.cached_q == q0) {
       clear = &D.cached_clearance;
@@ -347,13 +358,11 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
         if (v > 0.0) safe = std::min(safe, kSafety * (*clear)[nl + static_cast<long>(p)] / v);
       }
     if (s + safe >= 1.0) return true;
-    const double grid_next = static_cast<double>(k + 1) / n;
-    if (s + safe > grid_next) {
+    if (s + safe > static_cast<double>(k + 1) / n) {
       s += safe;  // proven free up to here; grid points passed on the way need no check
       while (k < n && static_cast<double>(k + 1) / n <= s) ++k;
     } else {
-      ++k;
-      s = static_cast<double>(k) / n;  // bit-identical to path_is_free's sample
+      near = true;  // the next check is the next grid point, bit-identical to path_is_free's
     }
   }
 }
