@@ -13,6 +13,14 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 struct CollisionModel::Impl {
   std::vector<Geometry> scene_geometry;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> scene_objects;  // static, AABBs computed
+  // For distance queries: the same objects, except that convex meshes are triangle BVHs here.
+  // FCL 0.7's GJK distance to an fcl::Convex can overstate the gap near contact (by
+  // millimetres; tests/test_collision.cpp checks planar distances exactly), which conservative
+  // advancement cannot tolerate; its yes/no collision test on fcl::Convex is exact and cheap.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> distance_bvh;  // null: use scene_objects
+  const fcl::CollisionObjectd& distance_object(size_t i) const {
+    return distance_bvh[i] ? *distance_bvh[i] : *scene_objects[i];
+  }
   std::vector<Geometry> link_geometry;
   std::vector<Frame> link_offset;   // pose of the FCL shape in its link's frame
   std::vector<std::pair<int, int>> self_pairs;
@@ -41,6 +49,17 @@ fcl::Transform3d to_fcl(const Frame& f) {
   return T;
 }
 
+Geometry mesh_bvh(const Obstacle& o) {
+  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+  std::vector<fcl::Triangle> tris;
+  tris.reserve(o.triangles.size());
+  for (const auto& t : o.triangles) tris.emplace_back(t[0], t[1], t[2]);
+  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(o.vertices.size()));
+  bvh->addSubModel(o.vertices, tris);
+  bvh->endModel();
+  return bvh;
+}
+
 Geometry scene_geometry(const Obstacle& o) {
   switch (o.kind) {
     case Obstacle::Kind::box: return std::make_shared<fcl::Boxd>(o.size);
@@ -52,14 +71,7 @@ Geometry scene_geometry(const Obstacle& o) {
         for (const auto& t : o.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
         return std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
       }
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Triangle> tris;
-      tris.reserve(o.triangles.size());
-      for (const auto& t : o.triangles) tris.emplace_back(t[0], t[1], t[2]);
-      bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(o.vertices.size()));
-      bvh->addSubModel(o.vertices, tris);
-      bvh->endModel();
-      return bvh;
+      return mesh_bvh(o);
     }
   }
   return nullptr;
@@ -169,8 +181,8 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
   double smallest = std::numeric_limits<double>::infinity();
   for (int i = 0; i < nl; ++i) {
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& obj : M.scene_objects) {
-      visit(*links[i], *obj, best);
+    for (size_t o = 0; o < M.scene_objects.size(); ++o) {
+      visit(*links[i], M.distance_object(o), best);
       if (best <= 0.0) break;
     }
     D.clearance[i] = best;
@@ -198,6 +210,12 @@ CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions option
     obj->computeAABB();
     impl_->scene_geometry.push_back(g);
     impl_->scene_objects.push_back(std::move(obj));
+    std::unique_ptr<fcl::CollisionObjectd> exact;
+    if (o.kind == Obstacle::Kind::mesh && o.convex) {
+      exact = std::make_unique<fcl::CollisionObjectd>(mesh_bvh(o), to_fcl(Frame::from_pose(o.pose)));
+      exact->computeAABB();
+    }
+    impl_->distance_bvh.push_back(std::move(exact));
   }
   for (const LinkShape& s : robot_.links) {
     auto [g, offset] = link_geometry(s);
