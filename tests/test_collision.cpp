@@ -166,3 +166,76 @@ TEST(Collision, MeshObstacleUsesBvh) {
   EXPECT_FALSE(in_collision(world, data, Vec3(0, 0, 0)));            // through the gap at y = 0
   EXPECT_TRUE(in_collision(world, data, Vec3(30 * deg, 0, 0)));  // crosses x = 30 cm at y = 17 cm: a plate
 }
+
+namespace {
+// Exact 2D distances for the planar check below.
+using V2 = Eigen::Vector2d;
+double seg_point(const V2& p, const V2& a, const V2& b) {
+  const V2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
+}
+double cross2(const V2& a, const V2& b) { return a.x() * b.y() - a.y() * b.x(); }
+bool segments_cross(const V2& a, const V2& b, const V2& c, const V2& d) {
+  const double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a), d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+bool inside(const V2& p, const std::vector<V2>& poly) {  // convex, either winding
+  int sign = 0;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const double c = cross2(poly[(i + 1) % poly.size()] - poly[i], p - poly[i]);
+    const int s = c > 0 ? 1 : -1;
+    if (sign == 0) sign = s;
+    else if (s != sign) return false;
+  }
+  return true;
+}
+// Distance between two convex polygons (0 when they overlap).
+double polygon_distance(const std::vector<V2>& P, const std::vector<V2>& Q) {
+  if (inside(P[0], Q) || inside(Q[0], P)) return 0.0;
+  double best = 1e9;
+  for (size_t i = 0; i < P.size(); ++i)
+    for (size_t j = 0; j < Q.size(); ++j) {
+      const V2 &a = P[i], &b = P[(i + 1) % P.size()], &c = Q[j], &d = Q[(j + 1) % Q.size()];
+      if (segments_cross(a, b, c, d)) return 0.0;
+      best = std::min({best, seg_point(a, c, d), seg_point(b, c, d), seg_point(c, a, b), seg_point(d, a, b)});
+    }
+  return best;
+}
+}  // namespace
+
+TEST(Collision, PlanarDistancesAreExact) {
+  // A SCARA (box links) against a triangle prism and a turned box, all centred on the arm's
+  // plane: the 3D distance equals the 2D distance between the link rectangles and the
+  // polygons. Conservative advancement needs it never to be too large.
+  const Robot r = scara();
+  Scene s;
+  const Vec3 t0(30 * cm, 12 * cm, 0), t1(42 * cm, 10 * cm, 0), t2(35 * cm, 22 * cm, 0);
+  s.obstacles.push_back(make_triangle_prism("tri", t0, t1, t2, 4 * cm));
+  const Mat3 rot = Eigen::AngleAxisd(0.6, Vec3::UnitZ()).toRotationMatrix();
+  s.obstacles.push_back(make_box("box", Vec3(-20 * cm, 25 * cm, 0), Vec3(8 * cm, 4 * cm, 4 * cm), rot));
+  CollisionModel world(r, s);
+  CollisionData data(world);
+  KinematicData kin(r.model);
+  std::vector<V2> tri = {t0.head<2>(), t1.head<2>(), t2.head<2>()}, box;
+  for (const V2& c : {V2(-4, -2), V2(4, -2), V2(4, 2), V2(-4, 2)})
+    box.push_back((rot * Vec3(c.x() * cm, c.y() * cm, 0)).head<2>() + V2(-20 * cm, 25 * cm));
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int near = 0;
+  for (int t = 0; t < 3000; ++t) {
+    const Vec3 q(u(rng) * pi, u(rng) * 2.5, u(rng) * 2.5);
+    forward_kinematics(r.model, kin, q);
+    double expect = 1e9;
+    for (const LinkShape& l : r.links) {
+      std::vector<V2> rect;
+      for (const V2& c : {V2(0, -1), V2(1, -1), V2(1, 1), V2(0, 1)})
+        rect.push_back(kin.frames[l.frame].apply(Vec3(c.x() * l.size.x(), c.y() * 0.5 * l.size.y(), 0)).head<2>());
+      expect = std::min({expect, polygon_distance(rect, tri), polygon_distance(rect, box)});
+    }
+    const double got = min_distance(world, data, q);
+    if (expect > 0 && expect < 1 * cm) ++near;
+    EXPECT_NEAR(got, expect, 2e-5) << "posture " << t;
+  }
+  EXPECT_GT(near, 30);  // plenty of postures close to contact, where solvers go wrong
+}
