@@ -92,6 +92,13 @@ TEST(PaperCases, Fig12LargerStepPasses) {
   const PlanResult r = c.plan();
   expect_reached(c, r);
   EXPECT_TRUE(r.stalls.empty());
+  // It passes the obstacles with room to spare: no corner grazed even at a quarter of the
+  // resolution.
+  CollisionOptions fine = c.scenario.collision;
+  fine.resolution *= 0.25;
+  CollisionModel world(c.scenario.robot, c.scenario.scene, fine);
+  CollisionData data(world);
+  EXPECT_TRUE(path_is_free(world, data, r.path));
 }
 
 TEST(PaperCases, Fig11ScriptedGuideReaches) {

@@ -8,9 +8,9 @@ description: SCARA 20-20-25 cm; step 0.08 rad stalls in a local minimum, 0.1 rad
 units: {length: cm, angle: deg}
 robot: {preset: scara3r, links: [20, 20, 25], width: 2, thickness: 2}
 start: [-20, 30, 30]
-target: [40, 41, 0]
+target: [16, 49, 0]
 tolerance: 2
 obstacles:
-  - {type: box, name: block, center: [55, 25, 0], size: [5, 4, 4], rotation: [0, 0, -140]}
-  - {type: triangle, name: triangle, vertices: [[43, 27], [54, 25], [50, 32]], thickness: 4}
+  - {type: box, name: block, center: [32, 39, 0], size: [10, 5, 4], rotation: [0, 0, -145]}
+  - {type: triangle, name: triangle, vertices: [[39, 35], [49, 32], [44, 42]], thickness: 4}
 planner: {algorithm: soo, step: 0.08 rad, resolution: 0.2}
