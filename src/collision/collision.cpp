@@ -18,6 +18,10 @@ struct CollisionModel::Impl {
   // millimetres; tests/test_collision.cpp checks planar distances exactly), which conservative
   // advancement cannot tolerate; its yes/no collision test on fcl::Convex is exact and cheap.
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> distance_bvh;  // null: use scene_objects
+  // A cheap lower bound for those: the distance to the mesh's oriented bounding box (one GJK
+  // on two boxes instead of one per triangle). Exact BVH distances are computed only where the
+  // bound falls below the resolution.
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> bound_box;
   const fcl::CollisionObjectd& distance_object(size_t i) const {
     return distance_bvh[i] ? *distance_bvh[i] : *scene_objects[i];
   }
@@ -58,6 +62,34 @@ Geometry mesh_bvh(const Obstacle& o) {
   bvh->addSubModel(o.vertices, tris);
   bvh->endModel();
   return bvh;
+}
+
+// Oriented bounding box of a mesh obstacle (axes from its first triangle's normal and
+// longest edge), as an FCL box placed in the world.
+std::unique_ptr<fcl::CollisionObjectd> mesh_bounding_box(const Obstacle& o) {
+  const auto& t = o.triangles.front();
+  const Vec3 a = o.vertices[t[0]], b = o.vertices[t[1]], c = o.vertices[t[2]];
+  Vec3 z = (b - a).cross(c - a).normalized();
+  Vec3 e = b - a;
+  if ((c - b).norm() > e.norm()) e = c - b;
+  if ((a - c).norm() > e.norm()) e = a - c;
+  const Vec3 x = (e - e.dot(z) * z).normalized();
+  Mat3 R;
+  R << x, z.cross(x), z;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& v : o.vertices) {
+    const Vec3 l = R.transpose() * v;
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(l);
+  }
+  Frame f;
+  f.R = R;
+  f.p = R * (0.5 * (lo + hi));
+  const Frame placed = Frame::from_pose(o.pose) * f;
+  auto box = std::make_unique<fcl::CollisionObjectd>(
+      std::make_shared<fcl::Boxd>((hi - lo).cwiseMax(Vec3::Constant(1e-9))), to_fcl(placed));
+  box->computeAABB();
+  return box;
 }
 
 Geometry scene_geometry(const Obstacle& o) {
@@ -182,6 +214,17 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
   for (int i = 0; i < nl; ++i) {
     double best = std::numeric_limits<double>::infinity();
     for (size_t o = 0; o < M.scene_objects.size(); ++o) {
+      if (!exact && M.bound_box[o]) {
+        // The bounding box's distance is a lower bound; good enough unless it is below the
+        // resolution, where the motion check walks the grid anyway unless proven otherwise.
+        const double gap = aabb_gap(links[i]->getAABB(), M.bound_box[o]->getAABB());
+        if (gap >= best) continue;
+        const double bound = pair_distance(*links[i], *M.bound_box[o]);
+        if (bound >= model.options().resolution) {
+          best = std::min(best, bound);
+          continue;
+        }
+      }
       visit(*links[i], M.distance_object(o), best);
       if (best <= 0.0) break;
     }
@@ -210,12 +253,14 @@ CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions option
     obj->computeAABB();
     impl_->scene_geometry.push_back(g);
     impl_->scene_objects.push_back(std::move(obj));
-    std::unique_ptr<fcl::CollisionObjectd> exact;
+    std::unique_ptr<fcl::CollisionObjectd> exact, bound;
     if (o.kind == Obstacle::Kind::mesh && o.convex) {
       exact = std::make_unique<fcl::CollisionObjectd>(mesh_bvh(o), to_fcl(Frame::from_pose(o.pose)));
       exact->computeAABB();
+      bound = mesh_bounding_box(o);
     }
     impl_->distance_bvh.push_back(std::move(exact));
+    impl_->bound_box.push_back(std::move(bound));
   }
   for (const LinkShape& s : robot_.links) {
     auto [g, offset] = link_geometry(s);
