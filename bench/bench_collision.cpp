@@ -68,15 +68,9 @@ struct DirectFcl {
       } else if (o.kind == Obstacle::Kind::sphere) {
         g = std::make_shared<fcl::Sphered>(o.radius);
         T = to_fcl(Frame::from_pose(o.pose));
-      } else if (o.convex) {
-        // The same convex polytope the collision world builds for a triangle prism.
-        auto verts = std::make_shared<std::vector<fcl::Vector3d>>();
-        for (const Vec3& v : o.vertices) verts->push_back(v);
-        auto faces = std::make_shared<std::vector<int>>();
-        for (const auto& t : o.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-        g = std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
-        T = to_fcl(Frame::from_pose(o.pose));
       } else {
+        // Meshes, triangle prisms included, as triangle BVHs: the straightforward FCL use, and
+        // exact for distances (FCL's distance to an fcl::Convex overstates gaps near contact).
         std::vector<Vec3> v;
         std::vector<std::array<int, 3>> t;
         manikin::obstacle_triangles(o, v, t);  // world coordinates
@@ -126,7 +120,7 @@ struct DirectFcl {
     return false;
   }
 
-  double distance(fcl::GJKSolverType solver = fcl::GST_LIBCCD) const {
+  double distance(fcl::GJKSolverType solver = fcl::GST_INDEP) const {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& l : links)
       for (const auto& o : obstacles) {
