@@ -18,9 +18,9 @@ struct CollisionModel::Impl {
   // millimetres; tests/test_collision.cpp checks planar distances exactly), which conservative
   // advancement cannot tolerate; its yes/no collision test on fcl::Convex is exact and cheap.
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> distance_bvh;  // null: use scene_objects
-  // A cheap lower bound for those: the distance to the mesh's oriented bounding box (one GJK
-  // on two boxes instead of one per triangle). Exact BVH distances are computed only where the
-  // bound falls below the resolution.
+  // The motion check's cheap lower bound for those: the distance to the mesh's oriented
+  // bounding box (one GJK on two boxes instead of one per triangle); the exact BVH distance
+  // serves min_distance.
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> bound_box;
   const fcl::CollisionObjectd& distance_object(size_t i) const {
     return distance_bvh[i] ? *distance_bvh[i] : *scene_objects[i];
@@ -215,15 +215,18 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
     double best = std::numeric_limits<double>::infinity();
     for (size_t o = 0; o < M.scene_objects.size(); ++o) {
       if (!exact && M.bound_box[o]) {
-        // The bounding box's distance is a lower bound; good enough unless it is below the
-        // resolution, where the motion check walks the grid anyway unless proven otherwise.
+        // A lower bound from the prism's bounding volumes.
         const double gap = aabb_gap(links[i]->getAABB(), M.bound_box[o]->getAABB());
         if (gap >= best) continue;
-        const double bound = pair_distance(*links[i], *M.bound_box[o]);
-        if (bound >= model.options().resolution) {
-          best = std::min(best, bound);
+        if (gap > 0.0) {  // disjoint bounding boxes: their gap is bound enough
+          best = gap;
           continue;
         }
+        // Overlapping bounding boxes: the distance to the prism's oriented box, one GJK on two
+        // boxes. Measured cheaper overall than refining it with the triangle BVH near contact
+        // (the motion check then walks the grid with plain collision tests).
+        best = std::min(best, pair_distance(*links[i], *M.bound_box[o]));
+        continue;
       }
       visit(*links[i], M.distance_object(o), best);
       if (best <= 0.0) break;
