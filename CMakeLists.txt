@@ -19,6 +19,7 @@ find_package(Boost REQUIRED COMPONENTS filesystem system)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(assimp 5 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(MANIKIN_WARNINGS -Wall -Wextra -Wpedantic)
@@ -35,7 +36,7 @@ target_include_directories(manikin PUBLIC ${CMAKE_SOURCE_DIR}/include)
 target_include_directories(manikin SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
 target_compile_options(manikin PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} Boost::filesystem Boost::system
-                      yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+                      yaml-cpp nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
 
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/manikin/main.cpp)
   message(FATAL_ERROR "apps/manikin/main.cpp is missing")

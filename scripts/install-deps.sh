@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libfcl-dev libompl-dev libboost-filesystem-dev libboost-system-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libassimp-dev
   libboost-serialization-dev libode-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )

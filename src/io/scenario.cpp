@@ -5,6 +5,7 @@
 // against the keys it may hold; every value against the shape it must have. Errors are
 // InputError "file:line:col: error: ...", with 1-based positions from yaml-cpp's marks.
 #include "manikin/scenario.hpp"
+#include "manikin/mesh_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -610,6 +611,32 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
     return build([&] { return make_triangle_prism(name, p[0], p[1], p[2], t); });
   }
   // mesh
+  if (auto file_node = m.find("file")) {
+    // A CAD file through Assimp, in its own length unit, placed by position and rotation.
+    m.allow({"type", "name", "file", "units", "scale", "position", "rotation"}, context);
+    const std::string rel = ctx.text(*file_node, m.path("file"));
+    namespace fs = std::filesystem;
+    fs::path full(rel);
+    if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+    MeshFileOptions opt;
+    opt.scale = ctx.length_factor;
+    if (auto u = m.find("units")) {
+      const std::string unit = ctx.choice(*u, m.path("units"), {"mm", "cm", "m"});
+      opt.scale = unit == "mm" ? 0.001 : unit == "cm" ? 0.01 : 1.0;
+    }
+    if (auto sc = m.find("scale")) {
+      const double f = ctx.number(*sc, m.path("scale"));
+      if (!(f > 0.0)) ctx.fail(*sc, "'" + m.path("scale") + "' must be positive, got " + describe(*sc));
+      opt.scale *= f;
+    }
+    if (auto p = m.find("position")) opt.pose.translation() = ctx.point(*p, m.path("position"));
+    if (auto r = m.find("rotation")) opt.pose.linear() = ctx.rotation(*r, m.path("rotation"));
+    try {
+      return load_mesh_file(full.string(), name, opt);
+    } catch (const InputError& e) {
+      ctx.fail(*file_node, "mesh file '" + shorten(rel) + "': " + e.message());
+    }
+  }
   m.allow({"type", "name", "vertices", "triangles", "position", "rotation"}, context);
   const auto vs = ctx.list(m.require("vertices"), m.path("vertices"), "points [x, y, z]", 3,
                            std::numeric_limits<size_t>::max());
