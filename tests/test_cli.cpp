@@ -286,3 +286,20 @@ TEST_F(Cli, PoseRejectsBadPostures) {
   EXPECT_TRUE(contains(word.err, "--q: value 2 'abc'")) << word.err;
   EXPECT_TRUE(count.out.empty() && word.out.empty());
 }
+
+namespace {
+TEST_F(Cli, MemberPrintsSurveyDimensions) {
+  // ANSUR II medians (ergonomics-facts.md section 6): women 1626 mm, men 1755 mm.
+  Outcome r = run("member " + quote("female P50") + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["measures"]["stature"].get<double>(), 1.626, 1.626 * 0.005);
+  EXPECT_GT(j["segments"]["upper_arm"].get<double>(), 0.25);
+  r = run("member " + quote("male P50"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "1755.0"));
+  r = run("member " + quote("female P200"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(contains(r.err, "P1..P99"));
+}
+}  // namespace

@@ -7,6 +7,7 @@
 //
 // Exit status: 0 reached (or a successful pose), 3 stalled, 4 iteration limit, 2 bad input
 // (nothing is written), 1 internal error.
+#include "manikin/anthropometry.hpp"
 #include "manikin/render.hpp"
 #include "manikin/result.hpp"
 #include "manikin/scenario.hpp"
@@ -229,6 +230,55 @@ int run_pose(const PoseArgs& a) {
   return 0;
 }
 
+struct MemberArgs {
+  std::string description;
+  bool json = false;
+};
+
+// A population member's dimensions: the survey measures (with the survey's P5/P50/P95 for
+// the same sex beside them), the segment lengths and the de Leva segment inertia.
+int run_member(const MemberArgs& a) {
+  const Member m = member_from_description(a.description);
+  const SegmentLengths L = segment_lengths(m);
+  const std::vector<SegmentInertia> inertia = segment_inertia(m);
+  const std::vector<std::pair<const char*, double>> segments = {
+      {"head", L.head}, {"trunk", L.trunk}, {"upper_arm", L.upper_arm}, {"forearm", L.forearm},
+      {"hand", L.hand}, {"palm", L.palm}, {"thigh", L.thigh}, {"shank", L.shank}, {"foot", L.foot},
+      {"shoulder_breadth", L.shoulder_breadth}, {"hip_width", L.hip_width},
+      {"shoulder_height", L.shoulder_height}, {"hip_height", L.hip_height},
+      {"knee_height", L.knee_height}, {"ankle_height", L.ankle_height}};
+  if (a.json) {
+    nlohmann::json j;
+    j["description"] = m.description;
+    j["sex"] = m.sex;
+    j["units"] = "SI: m, kg";
+    for (int k = 0; k < kMeasureCount; ++k) j["measures"][measure_name(static_cast<Measure>(k))] = m.value(static_cast<Measure>(k));
+    for (const auto& [name, v] : segments) j["segments"][name] = v;
+    for (const SegmentInertia& s : inertia)
+      j["inertia"][s.name] = {{"length", s.length}, {"mass", s.mass}, {"com", s.com},
+                              {"radii_of_gyration", {s.r_sagittal, s.r_transverse, s.r_longitudinal}}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << m.description << " (" << m.sex << "; ANSUR II, " << ansur_sample_size(m.sex) << " " << m.sex
+            << " soldiers; lengths in mm, weight in kg)\n\n";
+  std::printf("%-26s %9s   %8s %8s %8s\n", "measure", "member", "P5", "P50", "P95");
+  for (int k = 0; k < kMeasureCount; ++k) {
+    const auto id = static_cast<Measure>(k);
+    const MeasureStats& st = ansur_stats(m.sex, id);
+    const bool kg = std::string(measure_name(id)) == "weight";
+    const double f = kg ? 1.0 : 1000.0;
+    std::printf("%-26s %9.1f   %8.1f %8.1f %8.1f\n", measure_name(id), f * m.value(id), f * st.p5, f * st.p50, f * st.p95);
+  }
+  std::printf("\n%-26s %9s\n", "segment", "length");
+  for (const auto& [name, v] : segments) std::printf("%-26s %9.1f\n", name, 1000.0 * v);
+  std::printf("\n%-12s %9s %9s %9s   %s\n", "segment", "mass kg", "length", "COM", "radii of gyration (sag, trans, long)");
+  for (const SegmentInertia& s : inertia)
+    std::printf("%-12s %9.2f %9.1f %9.1f   %.1f, %.1f, %.1f\n", s.name.c_str(), s.mass, 1000 * s.length, 1000 * s.com,
+                1000 * s.r_sagittal, 1000 * s.r_transverse, 1000 * s.r_longitudinal);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -258,6 +308,14 @@ int main(int argc, char** argv) {
                    "default: the scenario's start");
   pose->add_flag("--json", pose_args.json, "print JSON in SI units (m, rad)");
 
+  MemberArgs member_args;
+  CLI::App* member = app.add_subcommand(
+      "member", "print a population member's dimensions: \"female P5\", \"male P50\", "
+                "\"female stature 1.62 m weight 60 kg\" (ANSUR II)");
+  member->add_option("DESCRIPTION", member_args.description, "who: sex, then a stature percentile or measures")
+      ->required();
+  member->add_flag("--json", member_args.json, "print JSON in SI units (m, kg)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -268,6 +326,7 @@ int main(int argc, char** argv) {
   try {
     if (*plan) return run_plan(plan_args);
     if (*pose) return run_pose(pose_args);
+    if (*member) return run_member(member_args);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
