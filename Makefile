@@ -27,6 +27,7 @@ test: build
 bench: build
 	$(BUILD)/bin/bench_kinematics
 	$(BUILD)/bin/bench_collision
+	$(BUILD)/bin/bench_mesh
 
 compare: build
 	$(BUILD)/bin/compare_planners --out docs/planner-comparison.md

@@ -1,0 +1,77 @@
+// The virtual human: a 28-DOF whole-body tree in modified DH (kinematics.hpp), scaled to a
+// member of a population (anthropometry.hpp), with capsules for its body parts.
+//
+// World axes: x forward, y to the person's left, z up; z = 0 at the floor. The base frame is
+// at the pelvis, the midpoint of the two hip joint centres, at hip_height above the floor.
+// At q = 0 the manikin stands upright, arms hanging along the body, palms facing the thighs
+// (thumbs forward), looking forward along +x.
+//
+// Degrees of freedom, in this order (dof index = position in the list):
+//   0-2   lumbar_flexion, lumbar_lateral_bend, lumbar_rotation
+//   3-5   neck_flexion, neck_lateral_bend, neck_rotation
+//   6-12  r_shoulder_flexion, r_shoulder_abduction, r_shoulder_rotation, r_elbow_flexion,
+//         r_forearm_pronation, r_wrist_flexion, r_wrist_deviation
+//   13-19 the same for the left arm (l_...)
+//   20-23 r_hip_flexion, r_hip_abduction, r_hip_rotation, r_knee_flexion
+//   24-27 the same for the left leg (l_...)
+// Every 3-DOF joint is three revolute frames at one origin (d = r = 0, alpha = +-pi/2), the
+// axes along world axes at q = 0. Positive directions (the same anatomical meaning on both
+// sides, so left and right axes are mirror images):
+//   lumbar / neck: +flexion bends forward, +lateral bend bends to the person's LEFT (+y),
+//                  +rotation turns the front (the gaze) to the person's LEFT (+y);
+//   shoulder: +flexion raises the arm forward, +abduction raises it sideways (outwards),
+//             +rotation is internal (medial) rotation of the humerus;
+//   elbow: +flexion; forearm: +pronation; wrist: +flexion (towards the palm), +deviation is
+//   ULNAR deviation (negative = radial);
+//   hip: +flexion (thigh forward), +abduction (outwards), +rotation internal; knee: +flexion.
+// The sequence of a 3-DOF joint is an Euler sequence (flexion about an axis fixed in the
+// parent, then abduction/lateral bend, then axial rotation); it is singular when the second
+// angle is +-90 deg (e.g. shoulder abduction 90 deg), as any 3-angle parametrisation is.
+//
+// Named frames (KinematicModel::frame_index). The "point" frames below are fixed frames whose
+// axes are parallel to the world axes at q = 0 and move with the distal segment:
+//   pelvis       base, midpoint of the hip joint centres (no motion)
+//   torso        lumbar joint centre (= pelvis origin), moves with the torso
+//   torso_top    suprasternale (top of the trunk, base of the neck) on the mid-line
+//   head         neck joint centre (= torso_top origin), moves with the head
+//   eyes         midpoint of the eyes; gaze direction = the frame's +x axis
+//   r_shoulder   shoulder joint centre, placed at the acromion landmark:
+//                (0, -shoulder_breadth/2, shoulder_height) at q = 0; moves with the upper arm
+//   r_elbow      elbow centre, upper_arm below the shoulder; moves with the forearm
+//   r_wrist      wrist centre, forearm below the elbow; moves with the hand
+//   r_hand       grip point, palm below the wrist on the hand axis (the end effector)
+//   r_hip        hip joint centre; moves with the thigh
+//   r_knee       knee centre at knee_height; moves with the shank
+//   r_ankle      ankle centre at ankle_height; the foot is rigid with the shank
+//   l_...        the same on the left.
+// The joint frames themselves are named after the DOF (e.g. "r_shoulder_flexion"); helper
+// fixed frames end in "_root" (the joint's position before its rotations) or "_t"/"_a".
+#pragma once
+
+#include "manikin/anthropometry.hpp"
+#include "manikin/robot.hpp"
+
+namespace manikin {
+
+inline constexpr int kManikinDof = 28;
+
+// Frame indices of the named point frames above.
+struct ManikinFrames {
+  int pelvis = -1, torso = -1, torso_top = -1, head = -1, eyes = -1;
+  int r_shoulder = -1, r_elbow = -1, r_wrist = -1, r_hand = -1;
+  int l_shoulder = -1, l_elbow = -1, l_wrist = -1, l_hand = -1;
+  int r_hip = -1, r_knee = -1, r_ankle = -1;
+  int l_hip = -1, l_knee = -1, l_ankle = -1;
+};
+ManikinFrames manikin_frames(const KinematicModel& model);
+
+// The manikin of a member. Body parts (links, in this order): head, torso, r_upper_arm,
+// r_forearm, l_upper_arm, l_forearm, r_thigh, r_shank, l_thigh, l_shank, r_hand, l_hand,
+// r_foot, l_foot; all capsules, radii as fractions of stature (see manikin.cpp).
+// allowed_contacts: the pairs joined at a joint (head-torso, torso-upper arms,
+// torso-thighs, upper arm-forearm, forearm-hand, thigh-shank, shank-foot).
+// robot.name = "manikin", robot.neutral = zeros, end effector = r_hand.
+// Throws InputError if the member has no stature.
+Robot make_manikin(const Member& member);
+
+}  // namespace manikin

@@ -1,0 +1,332 @@
+// The 28-DOF manikin (see manikin.hpp for the conventions and the frame names).
+#include "manikin/manikin.hpp"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace manikin {
+
+namespace {
+
+constexpr double deg = pi / 180.0;
+
+// Builds an MDH table row by row, tracking the world pose of every frame at q = 0 so that the
+// constant parameters can be solved from desired neutral axes.
+class TreeBuilder {
+ public:
+  explicit TreeBuilder(const Pose& base) : base_(base) {}
+
+  const std::vector<MdhJoint>& rows() const { return rows_; }
+  std::vector<MdhJoint> take() { return std::move(rows_); }
+
+  int add(MdhJoint j) {
+    const Pose parent = j.antecedent < 0 ? base_ : neutral_[j.antecedent];
+    neutral_.push_back(parent * mdh_transform(j, 0.0));
+    rows_.push_back(std::move(j));
+    return static_cast<int>(rows_.size()) - 1;
+  }
+
+  // A pure translation by v (world axes at q = 0) from `parent`, whose axes must be parallel
+  // to the world axes at q = 0. One row when v has no y component, otherwise two
+  // (Rot(x,-pi/2) with d = v_x, r = v_y, then Rot(x,+pi/2) with r = v_z).
+  int translate(int parent, const std::string& name, const Vec3& v) {
+    check_aligned(parent, name);
+    MdhJoint j;
+    j.type = JointType::fixed;
+    j.antecedent = parent;
+    if (std::abs(v.y()) < 1e-15) {
+      j.name = name;
+      j.d = v.x();
+      j.r = v.z();
+      return add(j);
+    }
+    j.name = name + "_t";
+    j.alpha = -pi / 2;
+    j.d = v.x();
+    j.r = v.y();
+    const int mid = add(j);
+    MdhJoint k;
+    k.name = name;
+    k.type = JointType::fixed;
+    k.antecedent = mid;
+    k.alpha = pi / 2;
+    k.r = v.z();
+    return add(k);
+  }
+
+  // A chain of revolute frames at the origin of `parent`, the k-th axis along the world
+  // direction axes[k] at q = 0 (consecutive axes orthogonal, the first orthogonal to the
+  // parent's x). Then a fixed frame `name` at the same origin with axes parallel to the
+  // world's at q = 0. Returns the index of `name`.
+  struct Dof {
+    std::string name;
+    Vec3 axis;
+    double lower, upper;  // deg
+  };
+  int revolute_chain(int parent, const std::vector<Dof>& dofs, const std::string& name) {
+    int prev = parent;
+    for (std::size_t k = 0; k < dofs.size(); ++k) {
+      const Mat3 Rp = frame_rotation(prev);
+      const Vec3 xp = Rp.col(0), zp = Rp.col(2);
+      const Vec3 u = dofs[k].axis.normalized();
+      if (std::abs(u.dot(xp)) > 1e-9)
+        throw std::logic_error("manikin: axis of " + dofs[k].name + " not normal to parent x");
+      MdhJoint j;
+      j.name = dofs[k].name;
+      j.antecedent = prev;
+      j.type = JointType::revolute;
+      j.alpha = std::atan2(zp.cross(u).dot(xp), zp.dot(u));
+      const Vec3 xdes = k + 1 < dofs.size() ? u.cross(dofs[k + 1].axis.normalized()).normalized() : xp;
+      j.theta = std::atan2(xp.cross(xdes).dot(u), xp.dot(xdes));
+      j.lower = dofs[k].lower * deg;
+      j.upper = dofs[k].upper * deg;
+      prev = add(j);
+    }
+    return realign(prev, name);
+  }
+
+ private:
+  Mat3 frame_rotation(int i) const { return i < 0 ? base_.linear() : neutral_[i].linear(); }
+
+  void check_aligned(int i, const std::string& name) const {
+    if (!frame_rotation(i).isIdentity(1e-9))
+      throw std::logic_error("manikin: parent of " + name + " not world-aligned at q = 0");
+  }
+
+  // Fixed frame(s) at the origin of `from` making the axes parallel to the world's at q = 0.
+  // The rotation to undo is a signed permutation (all axes are along world axes), so a search
+  // over quarter turns of Rot(x,a1) Rot(z,t1) Rot(x,a2) Rot(z,t2) finds it.
+  int realign(int from, const std::string& name) {
+    const Mat3 target = frame_rotation(from).transpose();
+    const std::array<double, 4> q = {0.0, pi / 2, pi, -pi / 2};
+    auto Rx = [](double a) { return Mat3(Eigen::AngleAxisd(a, Vec3::UnitX())); };
+    auto Rz = [](double a) { return Mat3(Eigen::AngleAxisd(a, Vec3::UnitZ())); };
+    for (double a1 : q)
+      for (double t1 : q)
+        if ((Rx(a1) * Rz(t1)).isApprox(target, 1e-9)) {
+          MdhJoint j;
+          j.name = name;
+          j.type = JointType::fixed;
+          j.antecedent = from;
+          j.alpha = a1;
+          j.theta = t1;
+          return add(j);
+        }
+    for (double a1 : q)
+      for (double t1 : q)
+        for (double a2 : q)
+          for (double t2 : q)
+            if ((Rx(a1) * Rz(t1) * Rx(a2) * Rz(t2)).isApprox(target, 1e-9)) {
+              MdhJoint j;
+              j.name = name + "_a";
+              j.type = JointType::fixed;
+              j.antecedent = from;
+              j.alpha = a1;
+              j.theta = t1;
+              const int mid = add(j);
+              MdhJoint k;
+              k.name = name;
+              k.type = JointType::fixed;
+              k.antecedent = mid;
+              k.alpha = a2;
+              k.theta = t2;
+              return add(k);
+            }
+    throw std::logic_error("manikin: cannot realign " + name);
+  }
+
+  Pose base_;
+  std::vector<MdhJoint> rows_;
+  std::vector<Pose> neutral_;
+};
+
+}  // namespace
+
+ManikinFrames manikin_frames(const KinematicModel& m) {
+  ManikinFrames f;
+  auto at = [&](const char* n) {
+    const int i = m.frame_index(n);
+    if (i < 0) throw std::invalid_argument(std::string("manikin: no frame '") + n + "'");
+    return i;
+  };
+  f.pelvis = at("pelvis");
+  f.torso = at("torso");
+  f.torso_top = at("torso_top");
+  f.head = at("head");
+  f.eyes = at("eyes");
+  f.r_shoulder = at("r_shoulder");
+  f.r_elbow = at("r_elbow");
+  f.r_wrist = at("r_wrist");
+  f.r_hand = at("r_hand");
+  f.l_shoulder = at("l_shoulder");
+  f.l_elbow = at("l_elbow");
+  f.l_wrist = at("l_wrist");
+  f.l_hand = at("l_hand");
+  f.r_hip = at("r_hip");
+  f.r_knee = at("r_knee");
+  f.r_ankle = at("r_ankle");
+  f.l_hip = at("l_hip");
+  f.l_knee = at("l_knee");
+  f.l_ankle = at("l_ankle");
+  return f;
+}
+
+Robot make_manikin(const Member& member) {
+  const SegmentLengths L = segment_lengths(member);  // throws InputError without stature
+  const double H = member.stature;
+
+  // Landmark choices (documented in manikin.hpp):
+  //  - shoulder joint centre at the acromion: shoulder_breadth/2 lateral, shoulder_height;
+  //  - neck joint at suprasternale height (hip_height + trunk) on the mid-line;
+  //  - hip joint centres 0.55 * hip_width apart (= 0.105 H with Winter's hip width 0.191 H,
+  //    about 0.18 m for a P50 adult, as the inter-hip-joint-centre distances reported by
+  //    Bell et al. 1990 and Harrington et al. 2007); Winter's 0.191 H is the hip breadth;
+  //  - eyes at 0.936 H (Drillis & Contini eye height, Winter 2009 fig. 4.1) and 0.045 H in
+  //    front of the neck axis (an estimate);
+  //  - grip point on the hand axis, palm below the wrist.
+  const double hip_half = 0.5 * 0.55 * L.hip_width;
+  const double neck_z = L.hip_height + L.trunk;  // world height of the neck joint
+  const double eye_z = 0.936 * H;
+
+  // Default joint ranges (deg), normal ranges of motion after AAOS (1965) "Joint motion:
+  // method of measuring and recording" and Kapandji "The Physiology of the Joints"; they are
+  // defaults, a caller may narrow them.
+  //   lumbar: flexion 80 / extension 25, lateral bend 35, rotation 45
+  //   neck: flexion 45 / extension 45, lateral bend 45, rotation 60 (AAOS cervical)
+  //   shoulder: flexion 180 / extension 60, abduction 180 / adduction 30,
+  //             internal rotation 70 / external 90
+  //   elbow flexion 150; pronation 80 / supination 80; wrist flexion 80 / extension 70,
+  //   ulnar deviation 30 / radial 20
+  //   hip: flexion 120 / extension 30, abduction 45 / adduction 30, rotation 45 / 45
+  //   knee flexion 135
+  const Vec3 X = Vec3::UnitX(), Y = Vec3::UnitY(), Z = Vec3::UnitZ();
+
+  Pose base = Pose::Identity();
+  base.translation() = Vec3(0, 0, L.hip_height);
+  TreeBuilder b(base);
+
+  MdhJoint pelvis;
+  pelvis.name = "pelvis";
+  pelvis.type = JointType::fixed;
+  const int f_pelvis = b.add(pelvis);
+
+  // Rotation axes: a rotation by +q about axis a moves vector v towards a x v. Forward
+  // flexion of the trunk (+z towards +x) is about +y; lateral bend to the left (+z towards
+  // +y) about -x; rotation to the left (+x towards +y) about +z.
+  const int f_torso = b.revolute_chain(f_pelvis,
+                                       {{"lumbar_flexion", Y, -25, 80},
+                                        {"lumbar_lateral_bend", -X, -35, 35},
+                                        {"lumbar_rotation", Z, -45, 45}},
+                                       "torso");
+  const int f_top = b.translate(f_torso, "torso_top", Vec3(0, 0, L.trunk));
+  const int f_head = b.revolute_chain(f_top,
+                                      {{"neck_flexion", Y, -45, 45},
+                                       {"neck_lateral_bend", -X, -45, 45},
+                                       {"neck_rotation", Z, -60, 60}},
+                                      "head");
+  b.translate(f_head, "eyes", Vec3(0.045 * H, 0, eye_z - neck_z));
+
+  // side = -1 right (y < 0), +1 left. Mirror: axes along y keep their sign, x and z flip.
+  auto arm = [&](const std::string& s, double side) {
+    const double m = -side;  // +1 for the right side
+    const int root = b.translate(f_top, s + "shoulder_root",
+                                 Vec3(0, side * L.shoulder_breadth / 2, L.shoulder_height - neck_z));
+    // flexion: hanging arm (-z) forward (+x): about -y; abduction of the right arm (-z towards
+    // -y): about -x; internal rotation of the right humerus (forward towards +y): about +z.
+    const int sh = b.revolute_chain(root,
+                                    {{s + "shoulder_flexion", -Y, -60, 180},
+                                     {s + "shoulder_abduction", -m * X, -30, 180},
+                                     {s + "shoulder_rotation", m * Z, -90, 70}},
+                                    s + "shoulder");
+    const int er = b.translate(sh, s + "elbow_root", Vec3(0, 0, -L.upper_arm));
+    const int el = b.revolute_chain(er, {{s + "elbow_flexion", -Y, 0, 150}}, s + "elbow");
+    const int wr = b.translate(el, s + "wrist_root", Vec3(0, 0, -L.forearm));
+    // pronation of the right forearm (thumb, forward, towards +y): about +z; flexion of the
+    // right wrist (palm faces +y, hand towards +y): about +x; ulnar deviation (hand towards
+    // the little finger, backwards): about +y.
+    const int wj = b.revolute_chain(wr,
+                                    {{s + "forearm_pronation", m * Z, -80, 80},
+                                     {s + "wrist_flexion", m * X, -70, 80},
+                                     {s + "wrist_deviation", Y, -20, 30}},
+                                    s + "wrist");
+    b.translate(wj, s + "hand", Vec3(0, 0, -L.palm));
+  };
+  arm("r_", -1);
+  arm("l_", +1);
+
+  auto leg = [&](const std::string& s, double side) {
+    const double m = -side;
+    const int root = b.translate(f_pelvis, s + "hip_root", Vec3(0, side * hip_half, 0));
+    const int hp = b.revolute_chain(root,
+                                    {{s + "hip_flexion", -Y, -30, 120},
+                                     {s + "hip_abduction", -m * X, -30, 45},
+                                     {s + "hip_rotation", m * Z, -45, 45}},
+                                    s + "hip");
+    const int kr = b.translate(hp, s + "knee_root", Vec3(0, 0, -L.thigh));
+    // knee flexion: shank (-z) backwards (-x): about +y.
+    const int kn = b.revolute_chain(kr, {{s + "knee_flexion", Y, 0, 135}}, s + "knee");
+    b.translate(kn, s + "ankle", Vec3(0, 0, -L.shank));
+  };
+  leg("r_", -1);
+  leg("l_", +1);
+
+  std::vector<MdhJoint> rows = b.take();
+  const int hand = [&] {
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (rows[i].name == "r_hand") return static_cast<int>(i);
+    return -1;
+  }();
+
+  Robot robot;
+  robot.name = "manikin";
+  robot.model = KinematicModel(std::move(rows), base, hand);
+  if (robot.model.num_dof() != kManikinDof) throw std::logic_error("manikin: wrong DOF count");
+  robot.neutral = VecX::Zero(robot.model.num_dof());
+  const ManikinFrames F = manikin_frames(robot.model);
+
+  // Capsule radii as fractions of stature H (simple estimates from typical circumferences,
+  // chosen so that no two non-adjacent parts touch at q = 0 for P1 women to P99 men):
+  //   head 0.050 H, torso 0.070 H, upper arm 0.022 H, forearm 0.018 H, hand 0.014 H,
+  //   thigh 0.030 H, shank 0.022 H, foot 0.45 ankle_height.
+  auto capsule = [&](const std::string& name, int frame, Vec3 a, Vec3 bpt, double radius) {
+    LinkShape s;
+    s.name = name;
+    s.frame = frame;
+    s.kind = LinkShape::Kind::capsule;
+    s.a = a;
+    s.b = bpt;
+    s.radius = radius;
+    robot.links.push_back(s);
+  };
+  const double rh = 0.050 * H, rt = 0.070 * H;
+  // head: from just above the chin to just below the vertex (stature), on the neck axis
+  capsule("head", F.head, Vec3(0, 0, H - L.head - neck_z + rh), Vec3(0, 0, H - neck_z - rh), rh);
+  // torso: from the pelvis to suprasternale minus its radius
+  capsule("torso", F.torso, Vec3::Zero(), Vec3(0, 0, std::max(0.0, L.trunk - rt)), rt);
+  const double ru = 0.022 * H, rf = 0.018 * H, rha = 0.014 * H, rth = 0.030 * H, rs = 0.022 * H;
+  const double hand_end = std::max(0.0, L.hand - rha);
+  capsule("r_upper_arm", F.r_shoulder, Vec3::Zero(), Vec3(0, 0, -L.upper_arm), ru);
+  capsule("r_forearm", F.r_elbow, Vec3::Zero(), Vec3(0, 0, -L.forearm), rf);
+  capsule("l_upper_arm", F.l_shoulder, Vec3::Zero(), Vec3(0, 0, -L.upper_arm), ru);
+  capsule("l_forearm", F.l_elbow, Vec3::Zero(), Vec3(0, 0, -L.forearm), rf);
+  capsule("r_thigh", F.r_hip, Vec3::Zero(), Vec3(0, 0, -L.thigh), rth);
+  capsule("r_shank", F.r_knee, Vec3::Zero(), Vec3(0, 0, -L.shank), rs);
+  capsule("l_thigh", F.l_hip, Vec3::Zero(), Vec3(0, 0, -L.thigh), rth);
+  capsule("l_shank", F.l_knee, Vec3::Zero(), Vec3(0, 0, -L.shank), rs);
+  capsule("r_hand", F.r_wrist, Vec3(0, 0, -rha), Vec3(0, 0, -hand_end), rha);
+  capsule("l_hand", F.l_wrist, Vec3(0, 0, -rha), Vec3(0, 0, -hand_end), rha);
+  // feet: heel 0.2 foot behind the ankle to the toes 0.8 foot in front, sole 2 mm above the
+  // floor
+  const double rfo = 0.45 * L.ankle_height;
+  const double zf = -L.ankle_height + rfo + 0.002;
+  capsule("r_foot", F.r_ankle, Vec3(-0.2 * L.foot + rfo, 0, zf), Vec3(0.8 * L.foot - rfo, 0, zf), rfo);
+  capsule("l_foot", F.l_ankle, Vec3(-0.2 * L.foot + rfo, 0, zf), Vec3(0.8 * L.foot - rfo, 0, zf), rfo);
+  // link indices: 0 head, 1 torso, 2 r_upper_arm, 3 r_forearm, 4 l_upper_arm, 5 l_forearm,
+  // 6 r_thigh, 7 r_shank, 8 l_thigh, 9 l_shank, 10 r_hand, 11 l_hand, 12 r_foot, 13 l_foot
+  robot.allowed_contacts = {{0, 1}, {1, 2}, {1, 4}, {2, 3}, {4, 5}, {1, 6}, {1, 8},
+                            {6, 7}, {8, 9}, {3, 10}, {5, 11}, {7, 12}, {9, 13}};
+  return robot;
+}
+
+}  // namespace manikin
