@@ -265,8 +265,11 @@ TEST_P(ManikinTest, HandJacobianMatchesFiniteDifferences) {
       EXPECT_LT((J.block<3, 1>(3, d) - w).norm(), 1e-5) << "dof " << d;
     }
     // only the lumbar and right-arm DOFs move the right hand
-    for (int d = 0; d < 28; ++d)
-      if (!(d <= 2 || (d >= 6 && d <= 12))) EXPECT_LT(J.col(d).norm(), 1e-12) << d;
+    for (int d = 0; d < 28; ++d) {
+      if (!(d <= 2 || (d >= 6 && d <= 12))) {
+        EXPECT_LT(J.col(d).norm(), 1e-12) << d;
+      }
+    }
   }
 }
 
