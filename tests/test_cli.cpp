@@ -303,3 +303,23 @@ TEST_F(Cli, MemberPrintsSurveyDimensions) {
   EXPECT_TRUE(contains(r.err, "P1..P99"));
 }
 }  // namespace
+
+namespace {
+TEST_F(Cli, PoseOfAMemberPrintsDimensionsAndFrames) {
+  Outcome r = run("pose --member " + quote("female P5"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "stature                       1525.0"));  // ANSUR II women's P5
+  EXPECT_TRUE(contains(r.out, "'r_shoulder'"));
+  EXPECT_TRUE(contains(r.out, "end effector: frame"));
+  // Shoulder flexed 90 deg: the hand straight ahead at shoulder height.
+  std::string q = "0,0,0,0,0,0,90";
+  for (int k = 7; k < 28; ++k) q += ",0";
+  r = run("pose --member " + quote("female P5") + " --json --q " + q);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto p = j["end_effector"]["position"];
+  EXPECT_GT(p[0].get<double>(), 0.5);
+  EXPECT_NEAR(p[2].get<double>(), 1.244, 0.01);
+  EXPECT_EQ(run("pose").status, 2);  // neither FILE nor --member
+}
+}  // namespace

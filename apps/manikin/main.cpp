@@ -8,6 +8,7 @@
 // Exit status: 0 reached (or a successful pose), 3 stalled, 4 iteration limit, 2 bad input
 // (nothing is written), 1 internal error.
 #include "manikin/anthropometry.hpp"
+#include "manikin/manikin.hpp"
 #include "manikin/render.hpp"
 #include "manikin/result.hpp"
 #include "manikin/scenario.hpp"
@@ -109,7 +110,7 @@ int run_plan(const PlanArgs& a) {
 // ---- manikin pose ------------------------------------------------------------------------
 
 struct PoseArgs {
-  std::string file, q;
+  std::string file, q, member;
   bool json = false;
 };
 
@@ -163,8 +164,90 @@ std::string type_name(JointType t) {
   return t == JointType::revolute ? "revolute" : t == JointType::prismatic ? "prismatic" : "fixed";
 }
 
+std::vector<std::pair<const char*, double>> member_segments(const SegmentLengths& L) {
+  return {{"head", L.head}, {"trunk", L.trunk}, {"upper_arm", L.upper_arm}, {"forearm", L.forearm},
+          {"hand", L.hand}, {"palm", L.palm}, {"thigh", L.thigh}, {"shank", L.shank}, {"foot", L.foot},
+          {"shoulder_breadth", L.shoulder_breadth}, {"hip_width", L.hip_width},
+          {"shoulder_height", L.shoulder_height}, {"hip_height", L.hip_height},
+          {"knee_height", L.knee_height}, {"ankle_height", L.ankle_height}};
+}
+
+// The member's survey measures (beside the survey's P5/P50/P95 for the same sex), segment
+// lengths and de Leva segment inertia, as a table in mm and kg.
+void print_member_table(const Member& m) {
+  const SegmentLengths L = segment_lengths(m);
+  const std::vector<SegmentInertia> inertia = segment_inertia(m);
+  const std::vector<std::pair<const char*, double>> segments = member_segments(L);
+  std::cout << m.description << " (" << m.sex << "; ANSUR II, " << ansur_sample_size(m.sex) << " " << m.sex
+            << " soldiers; lengths in mm, weight in kg)\n\n";
+  std::printf("%-26s %9s   %8s %8s %8s\n", "measure", "member", "P5", "P50", "P95");
+  for (int k = 0; k < kMeasureCount; ++k) {
+    const auto id = static_cast<Measure>(k);
+    const MeasureStats& st = ansur_stats(m.sex, id);
+    const bool kg = std::string(measure_name(id)) == "weight";
+    const double f = kg ? 1.0 : 1000.0;
+    std::printf("%-26s %9.1f   %8.1f %8.1f %8.1f\n", measure_name(id), f * m.value(id), f * st.p5, f * st.p50, f * st.p95);
+  }
+  std::printf("\n%-26s %9s\n", "segment", "length");
+  for (const auto& [name, v] : segments) std::printf("%-26s %9.1f\n", name, 1000.0 * v);
+  std::printf("\n%-12s %9s %9s %9s   %s\n", "segment", "mass kg", "length", "COM", "radii of gyration (sag, trans, long)");
+  for (const SegmentInertia& s : inertia)
+    std::printf("%-12s %9.2f %9.1f %9.1f   %.1f, %.1f, %.1f\n", s.name.c_str(), s.mass, 1000 * s.length, 1000 * s.com,
+                1000 * s.r_sagittal, 1000 * s.r_transverse, 1000 * s.r_longitudinal);
+}
+
+struct MemberArgs {
+  std::string description;
+  bool json = false;
+};
+
+// A population member's dimensions: the survey measures (with the survey's P5/P50/P95 for
+// the same sex beside them), the segment lengths and the de Leva segment inertia.
+int run_member(const MemberArgs& a) {
+  const Member m = member_from_description(a.description);
+  const SegmentLengths L = segment_lengths(m);
+  const std::vector<SegmentInertia> inertia = segment_inertia(m);
+  const std::vector<std::pair<const char*, double>> segments = member_segments(L);
+  if (a.json) {
+    nlohmann::json j;
+    j["description"] = m.description;
+    j["sex"] = m.sex;
+    j["units"] = "SI: m, kg";
+    for (int k = 0; k < kMeasureCount; ++k) j["measures"][measure_name(static_cast<Measure>(k))] = m.value(static_cast<Measure>(k));
+    for (const auto& [name, v] : segments) j["segments"][name] = v;
+    for (const SegmentInertia& s : inertia)
+      j["inertia"][s.name] = {{"length", s.length}, {"mass", s.mass}, {"com", s.com},
+                              {"radii_of_gyration", {s.r_sagittal, s.r_transverse, s.r_longitudinal}}};
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  print_member_table(m);
+  return 0;
+}
+
+
+// The virtual human of a member description, as a scenario with no scene (mm and deg).
+Scenario member_scenario(const std::string& description) {
+  const Member m = member_from_description(description);
+  Scenario s;
+  s.name = "manikin " + m.description;
+  s.file = "--member";
+  s.robot = make_manikin(m);
+  s.start = s.robot.neutral;
+  s.length_unit = "mm";
+  s.angle_unit = "deg";
+  return s;
+}
+
 int run_pose(const PoseArgs& a) {
-  const Scenario s = load_scenario(a.file);
+  if (a.file.empty() == a.member.empty())
+    throw InputError("pose: give a scenario FILE or --member \"female P5\" (one of the two)");
+  if (!a.member.empty() && !a.json) {
+    // The member's dimensions first, then the frames of the manikin built from them.
+    print_member_table(member_from_description(a.member));
+    std::cout << "\n";
+  }
+  const Scenario s = a.member.empty() ? load_scenario(a.file) : member_scenario(a.member);
   const KinematicModel& model = s.robot.model;
   const VecX q = a.q.empty() ? s.start : parse_posture_option(s, a.q);
   if (!model.within_limits(q)) std::cerr << "warning: the posture is outside the joint limits\n";
@@ -230,55 +313,6 @@ int run_pose(const PoseArgs& a) {
   return 0;
 }
 
-struct MemberArgs {
-  std::string description;
-  bool json = false;
-};
-
-// A population member's dimensions: the survey measures (with the survey's P5/P50/P95 for
-// the same sex beside them), the segment lengths and the de Leva segment inertia.
-int run_member(const MemberArgs& a) {
-  const Member m = member_from_description(a.description);
-  const SegmentLengths L = segment_lengths(m);
-  const std::vector<SegmentInertia> inertia = segment_inertia(m);
-  const std::vector<std::pair<const char*, double>> segments = {
-      {"head", L.head}, {"trunk", L.trunk}, {"upper_arm", L.upper_arm}, {"forearm", L.forearm},
-      {"hand", L.hand}, {"palm", L.palm}, {"thigh", L.thigh}, {"shank", L.shank}, {"foot", L.foot},
-      {"shoulder_breadth", L.shoulder_breadth}, {"hip_width", L.hip_width},
-      {"shoulder_height", L.shoulder_height}, {"hip_height", L.hip_height},
-      {"knee_height", L.knee_height}, {"ankle_height", L.ankle_height}};
-  if (a.json) {
-    nlohmann::json j;
-    j["description"] = m.description;
-    j["sex"] = m.sex;
-    j["units"] = "SI: m, kg";
-    for (int k = 0; k < kMeasureCount; ++k) j["measures"][measure_name(static_cast<Measure>(k))] = m.value(static_cast<Measure>(k));
-    for (const auto& [name, v] : segments) j["segments"][name] = v;
-    for (const SegmentInertia& s : inertia)
-      j["inertia"][s.name] = {{"length", s.length}, {"mass", s.mass}, {"com", s.com},
-                              {"radii_of_gyration", {s.r_sagittal, s.r_transverse, s.r_longitudinal}}};
-    std::cout << j.dump(2) << "\n";
-    return 0;
-  }
-  std::cout << m.description << " (" << m.sex << "; ANSUR II, " << ansur_sample_size(m.sex) << " " << m.sex
-            << " soldiers; lengths in mm, weight in kg)\n\n";
-  std::printf("%-26s %9s   %8s %8s %8s\n", "measure", "member", "P5", "P50", "P95");
-  for (int k = 0; k < kMeasureCount; ++k) {
-    const auto id = static_cast<Measure>(k);
-    const MeasureStats& st = ansur_stats(m.sex, id);
-    const bool kg = std::string(measure_name(id)) == "weight";
-    const double f = kg ? 1.0 : 1000.0;
-    std::printf("%-26s %9.1f   %8.1f %8.1f %8.1f\n", measure_name(id), f * m.value(id), f * st.p5, f * st.p50, f * st.p95);
-  }
-  std::printf("\n%-26s %9s\n", "segment", "length");
-  for (const auto& [name, v] : segments) std::printf("%-26s %9.1f\n", name, 1000.0 * v);
-  std::printf("\n%-12s %9s %9s %9s   %s\n", "segment", "mass kg", "length", "COM", "radii of gyration (sag, trans, long)");
-  for (const SegmentInertia& s : inertia)
-    std::printf("%-12s %9.2f %9.1f %9.1f   %.1f, %.1f, %.1f\n", s.name.c_str(), s.mass, 1000 * s.length, 1000 * s.com,
-                1000 * s.r_sagittal, 1000 * s.r_transverse, 1000 * s.r_longitudinal);
-  return 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -302,7 +336,10 @@ int main(int argc, char** argv) {
 
   PoseArgs pose_args;
   CLI::App* pose = app.add_subcommand("pose", "print the 4x4 pose of every frame and of the end effector");
-  pose->add_option("FILE", pose_args.file, "scenario file (YAML)")->required();
+  pose->add_option("FILE", pose_args.file, "scenario file (YAML)");
+  pose->add_option("--member", pose_args.member,
+                   "instead of a scenario: the virtual human of a population member, \"female P5\" "
+                   "(see 'manikin member'); --q in deg");
   pose->add_option("--q", pose_args.q,
                    "posture v1,v2,... in the file's angle unit (length unit for prismatic joints); "
                    "default: the scenario's start");
