@@ -28,6 +28,9 @@ struct SooOptions {
   int max_iterations = 20000;
   bool full_neighbourhood = false;  // all 3^n - 1 neighbours (n <= 4) instead of q +/- dq per joint
   int max_stalls = 50;            // give up after this many stalls
+  // The joints SOO moves (degrees of freedom, 0-based); the others keep their start posture.
+  // Empty: all of them.
+  std::vector<int> active_dofs;
 };
 
 // What the planner asks an advisor to do when it stalls.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace manikin {
@@ -76,6 +77,21 @@ class Lattice {
   std::unordered_multimap<std::uint64_t, std::pair<int, int>> seen_;
 };
 
+// Neighbour offsets in lattice units over the active joints, as full n-vectors.
+std::vector<int> neighbour_offsets(int n, bool full);
+std::vector<int> active_offsets(int n, const std::vector<int>& active, bool full) {
+  if (active.empty()) return neighbour_offsets(n, full);
+  const int m = static_cast<int>(active.size());
+  const std::vector<int> sub = neighbour_offsets(m, full);
+  std::vector<int> out;
+  for (size_t c = 0; c < sub.size() / static_cast<size_t>(m); ++c) {
+    std::vector<int> off(n, 0);
+    for (int i = 0; i < m; ++i) off[active[i]] = sub[c * m + i];
+    out.insert(out.end(), off.begin(), off.end());
+  }
+  return out;
+}
+
 // Neighbour offsets in lattice units: +/- e_i, or the full 3^n - 1 neighbourhood.
 std::vector<int> neighbour_offsets(int n, bool full) {
   std::vector<int> out;
@@ -132,7 +148,9 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
   double step = options.step;
   result.path.push_back(q);
 
-  const std::vector<int> offsets = neighbour_offsets(n, options.full_neighbourhood);
+  for (int a : options.active_dofs)
+    if (a < 0 || a >= n) throw std::invalid_argument("active joint index out of range");
+  const std::vector<int> offsets = active_offsets(n, options.active_dofs, options.full_neighbourhood);
   const int ncand = static_cast<int>(offsets.size()) / std::max(1, n);
   std::vector<std::pair<double, int>> order(ncand);
   VecX cand(n);

@@ -1,0 +1,79 @@
+// SOO on the virtual human: the right arm (7 DOF) reaches while the rest keeps its posture.
+#include "manikin/anthropometry.hpp"
+#include "manikin/manikin.hpp"
+#include "manikin/plan.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace manikin;
+
+namespace {
+constexpr double deg = pi / 180;
+std::vector<int> right_arm(const KinematicModel& m) {
+  std::vector<int> dofs;
+  for (const char* name : {"r_shoulder_flexion", "r_shoulder_abduction", "r_shoulder_rotation", "r_elbow_flexion",
+                           "r_forearm_pronation", "r_wrist_flexion", "r_wrist_deviation"}) {
+    const int f = m.frame_index(name);
+    EXPECT_GE(f, 0) << name;
+    dofs.push_back(m.dof_of_frame(f));
+  }
+  return dofs;
+}
+}  // namespace
+
+TEST(ManikinReach, RightArmReachesAndTheRestStays) {
+  const Robot body = make_manikin(member_from_description("female P50"));
+  CollisionOptions opt;
+  opt.self_collision = true;
+  opt.resolution = 0.005;
+  CollisionModel world(body, Scene{}, opt);
+  const KinematicModel& km = world.kinematics();
+  const std::vector<int> arm = right_arm(km);
+  // A reachable target: the hand at shoulder flexion 60 deg, elbow 45 deg.
+  VecX goal = body.neutral;
+  goal[arm[0]] = 60 * deg;
+  goal[arm[3]] = 45 * deg;
+  KinematicData kin(km);
+  forward_kinematics(km, kin, goal);
+  PlanProblem p;
+  p.world = &world;
+  // Standing, the elbow a little bent: a straight arm is a singular posture, where every
+  // single-joint step moves the hand away to first order and the greedy walk stalls at once.
+  p.start = body.neutral;
+  p.start[arm[3]] = 20 * deg;
+  p.target = kin.frames[km.end_effector()].p;
+  p.tolerance = 0.01;
+  SooOptions o;
+  o.step = 0.05;
+  o.active_dofs = arm;
+  // With a fixed 0.05 rad step the hand moves about 3 cm a step and the greedy walk stalls
+  // a few cm short (lattice granularity; plain SOO, measured: 3.6 cm). The automatic step
+  // schedule refines the step on each stall and gets there: the foundation's advisors work
+  // unchanged on the manikin.
+  EXPECT_EQ(plan_soo(p, o, nullptr).status, PlanStatus::stalled);
+  StepScheduleAdvisor refine({0.5, 0.25, 0.125});
+  const PlanResult r = plan_soo(p, o, &refine);
+  EXPECT_EQ(r.status, PlanStatus::reached) << "final distance " << r.final_distance;
+  EXPECT_GE(r.stalls.size(), 1u);
+  EXPECT_TRUE(r.collision_free);
+  std::vector<bool> active(km.num_dof(), false);
+  for (int a : arm) active[a] = true;
+  for (const VecX& q : r.path) {
+    for (int k = 0; k < km.num_dof(); ++k) {
+      if (!active[k]) {
+        ASSERT_EQ(q[k], p.start[k]) << "joint " << k << " moved";
+      }
+    }
+  }
+}
+
+TEST(ManikinReach, RejectsActiveJointsOutOfRange) {
+  const Robot body = make_manikin(member_from_description("male P50"));
+  CollisionModel world(body, Scene{});
+  PlanProblem p;
+  p.world = &world;
+  p.start = body.neutral;
+  SooOptions o;
+  o.active_dofs = {28};
+  EXPECT_THROW(plan_soo(p, o, nullptr), std::invalid_argument);
+}
