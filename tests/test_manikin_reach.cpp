@@ -2,6 +2,7 @@
 #include "manikin/anthropometry.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/plan.hpp"
+#include "manikin/scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -76,4 +77,46 @@ TEST(ManikinReach, RejectsActiveJointsOutOfRange) {
   SooOptions o;
   o.active_dofs = {28};
   EXPECT_THROW(plan_soo(p, o, nullptr), std::invalid_argument);
+}
+
+TEST(ManikinReach, ScenarioPresetAndActiveJoints) {
+  const std::string yaml =
+      "name: manikin-reach\n"
+      "units: {length: cm, angle: deg}\n"
+      "robot: {preset: manikin, member: female P50}\n"
+      "target: [40, -20, 110]\n"
+      "planner: {algorithm: soo, step: 3, active: [right_arm, lumbar_flexion]}\n"
+      "interventions:\n"
+      "  - {on_stall: 1, set_step: 1.5}\n"
+      "  - {on_stall: 2, set_step: 0.75}\n";
+  const Scenario s = parse_scenario(yaml, "m.yaml");
+  EXPECT_EQ(s.robot.name, "manikin");
+  EXPECT_EQ(s.robot.model.num_dof(), 28);
+  ASSERT_EQ(s.soo.active_dofs.size(), 8u);
+  CollisionModel world(s.robot, s.scene, s.collision);
+  const PlanResult r = plan_scenario(s, world);
+  std::vector<bool> active(28, false);
+  for (int a : s.soo.active_dofs) active[a] = true;
+  for (const VecX& q : r.path) {
+    for (int k = 0; k < 28; ++k) {
+      if (!active[k]) {
+        ASSERT_EQ(q[k], s.start[k]);
+      }
+    }
+  }
+  EXPECT_TRUE(r.collision_free);
+  EXPECT_THROW(plan_scenario(s, world, "soo-auto"), InputError);
+
+  std::string bad = yaml;
+  bad.replace(bad.find("right_arm"), 9, "rigth_arm");
+  try {
+    parse_scenario(bad, "m.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_NE(e.message().find("did you mean 'right_arm'"), std::string::npos) << e.message();
+  }
+  std::string bad_member = yaml;
+  bad_member.replace(bad_member.find("female P50"), 10, "female P500");
+  EXPECT_THROW(parse_scenario(bad_member, "m.yaml"), InputError);
 }

@@ -5,6 +5,7 @@
 // against the keys it may hold; every value against the shape it must have. Errors are
 // InputError "file:line:col: error: ...", with 1-based positions from yaml-cpp's marks.
 #include "manikin/scenario.hpp"
+#include "manikin/manikin.hpp"
 #include "manikin/mesh_file.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -356,7 +357,7 @@ std::string item_path(const std::string& list, size_t i) { return list + "[" + s
 
 const std::vector<std::string> kTopKeys = {"name",     "description", "units",     "robot",   "start",
                                            "target",   "tolerance",   "obstacles", "planner", "interventions"};
-const std::vector<std::string> kPresets = {"scara3r", "arm3dof", "mdh"};
+const std::vector<std::string> kPresets = {"scara3r", "arm3dof", "mdh", "manikin"};
 const std::vector<std::string> kPlanners = {"soo", "soo-auto", "rrtconnect"};
 
 void read_units(Context& ctx, const Map& top) {
@@ -483,6 +484,17 @@ Robot read_robot(const Context& ctx, const Map& top) {
     }
   };
   Robot robot;
+  if (preset == "manikin") {
+    // The 28-DOF virtual human scaled to a population member (ANSUR II), standing.
+    m.allow({"preset", "member"}, context);
+    const YAML::Node mn = m.require("member");
+    const std::string text = ctx.text(mn, "robot.member");
+    try {
+      return make_manikin(member_from_description(text));
+    } catch (const InputError& e) {
+      ctx.fail(mn, e.message());
+    }
+  }
   if (preset == "mdh") {
     m.allow({"preset", "mdh", "radius", "end_effector", "base"}, context);
     const YAML::Node table = m.require("mdh");
@@ -674,7 +686,38 @@ void read_planner(const Context& ctx, const Map& top, Scenario& s) {
   if (!pn) return;
   Map m(ctx, *pn, "planner");
   m.allow({"algorithm", "step", "max_iterations", "neighbourhood", "max_stalls", "resolution", "self_collision",
-           "escape", "rrt"});
+           "escape", "rrt", "active"});
+  if (auto v = m.find("active")) {
+    // The joints SOO moves: joint names, or groups of the manikin's joints by name prefix.
+    static const std::vector<std::pair<std::string, std::vector<std::string>>> kGroups = {
+        {"right_arm", {"r_shoulder_", "r_elbow_", "r_forearm_", "r_wrist_"}},
+        {"left_arm", {"l_shoulder_", "l_elbow_", "l_forearm_", "l_wrist_"}},
+        {"torso", {"lumbar_"}}, {"neck", {"neck_"}},
+        {"right_leg", {"r_hip_", "r_knee_"}}, {"left_leg", {"l_hip_", "l_knee_"}}};
+    const KinematicModel& km = s.robot.model;
+    std::vector<std::string> known;
+    for (int k = 0; k < km.num_dof(); ++k) known.push_back(km.joint(km.frame_of_dof(k)).name);
+    for (const auto& g : kGroups) known.push_back(g.first);
+    const auto items = ctx.list(*v, "planner.active", "joint names or groups", 1, 1000);
+    std::vector<bool> on(static_cast<size_t>(km.num_dof()), false);
+    for (size_t i = 0; i < items.size(); ++i) {
+      const std::string name = ctx.text(items[i], item_path("planner.active", i));
+      bool matched = false;
+      for (int k = 0; k < km.num_dof(); ++k) {
+        const std::string& jn = km.joint(km.frame_of_dof(k)).name;
+        bool hit = jn == name;
+        for (const auto& g : kGroups)
+          if (g.first == name)
+            for (const std::string& prefix : g.second)
+              if (jn.rfind(prefix, 0) == 0) hit = true;
+        if (hit) on[static_cast<size_t>(k)] = matched = true;
+      }
+      if (!matched)
+        ctx.fail(items[i], "unknown joint or group '" + shorten(name) + "' in 'planner.active'" + suggestion(name, known));
+    }
+    for (int k = 0; k < km.num_dof(); ++k)
+      if (on[static_cast<size_t>(k)]) s.soo.active_dofs.push_back(k);
+  }
   const int big = std::numeric_limits<int>::max();
   if (auto v = m.find("algorithm")) s.planner = ctx.choice(*v, "planner algorithm", kPlanners);
   if (auto v = m.find("step")) {
@@ -918,6 +961,10 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
   if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
     throw InputError("unknown planner '" + shorten(name) + "'" + suggestion(name, kPlanners));
   const PlanProblem problem = make_problem(scenario, world);
+  if (!scenario.soo.active_dofs.empty() && name != "soo")
+    throw InputError(scenario.file, 0, 0,
+                     "planner '" + name + "' cannot yet plan over a subset of joints ('planner.active'): "
+                     "use soo (its interventions work), or drop 'active'");
 
   PlanResult result;
   if (name == "rrtconnect") {
