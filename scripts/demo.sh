@@ -22,6 +22,11 @@ runs=(
   "three-arms-a-auto|examples/paper/scara-three-arms-a.yaml|--planner soo-auto|reached"
   "fig11-rrtconnect|examples/paper/scara-local-minimum.yaml|--planner rrtconnect|reached"
   "fig14-rrtconnect|examples/paper/arm3dof-concave.yaml|--planner rrtconnect|reached"
+  "office-mouse-p5|examples/office/mouse-female-p5.yaml||reached"
+  "office-mouse-p95|examples/office/mouse-female-p95.yaml||reached"
+  "office-screen-p5-arm|examples/office/screen-female-p5-arm.yaml||stalled"
+  "office-screen-p5-torso|examples/office/screen-female-p5-torso.yaml||reached"
+  "office-screen-p95-arm|examples/office/screen-female-p95-arm.yaml||reached"
 )
 rows=""
 bad=0
@@ -39,12 +44,12 @@ for r in "${runs[@]}"; do
   rows+="<tr><td colspan=5><img src=\"$label/path.svg\" alt=\"$label\"></td></tr>"
 done
 cat >"$out/index.html.tmp" <<HTML
-<!doctype html><html><head><meta charset="utf-8"><title>manikin: the design paper's cases</title>
+<!doctype html><html><head><meta charset="utf-8"><title>manikin: the design paper's cases and the office</title>
 <style>body{font:14px sans-serif;margin:2em}td{border-top:1px solid #ccc;padding:4px;vertical-align:top}
 .reached{color:#070}.stalled{color:#a00}.limit{color:#a60}pre{margin:0;white-space:pre-wrap}img{max-width:100%}</style></head>
-<body><h1>manikin: the design paper's cases</h1>
+<body><h1>manikin: the design paper's cases and the office</h1>
 <p>Each row is one <code>manikin plan</code> run; its result.json, trajectory.csv and path.svg are in the folder named by its label.
-See docs/paper-cases.md for how the scenes were designed.</p>
+See docs/paper-cases.md for how the scenes were designed and what the office runs show.</p>
 <table><tr><th>run</th><th>command</th><th>status</th><th>check</th><th>summary</th></tr>$rows</table></body></html>
 HTML
 mv "$out/index.html.tmp" "$out/index.html"
