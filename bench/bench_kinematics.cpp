@@ -152,10 +152,12 @@ void BM_ForwardKinematics(benchmark::State& state) {
   state.counters["frames"] = n;
 }
 
-void BM_ForwardKinematicsPlainEigen(benchmark::State& state) {
+// The same timing loop for each Eigen peer, after checking it computes our frames.
+template <typename Chain>
+void time_peer_chain(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const std::vector<MdhJoint> joints = random_chain(n, kChainSeed + n);
-  PlainEigenChain chain(joints);
+  Chain chain(joints);
   const std::vector<VecX> ring = posture_ring(n, kPostureSeed + n);
   if (!agrees_with_ours(chain, joints, ring)) {
     state.SkipWithError("the Eigen peer computes different frames");
@@ -170,23 +172,8 @@ void BM_ForwardKinematicsPlainEigen(benchmark::State& state) {
   state.counters["frames"] = n;
 }
 
-void BM_ForwardKinematicsPrecomputedEigen(benchmark::State& state) {
-  const int n = static_cast<int>(state.range(0));
-  const std::vector<MdhJoint> joints = random_chain(n, kChainSeed + n);
-  PrecomputedEigenChain chain(joints);
-  const std::vector<VecX> ring = posture_ring(n, kPostureSeed + n);
-  if (!agrees_with_ours(chain, joints, ring)) {
-    state.SkipWithError("the Eigen peer computes different frames");
-    return;
-  }
-  unsigned i = 0;
-  for (auto _ : state) {
-    chain.forward_kinematics(ring[i++ & (kRing - 1)]);
-    benchmark::DoNotOptimize(chain.frames.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["frames"] = n;
-}
+void BM_ForwardKinematicsPlainEigen(benchmark::State& state) { time_peer_chain<PlainEigenChain>(state); }
+void BM_ForwardKinematicsPrecomputedEigen(benchmark::State& state) { time_peer_chain<PrecomputedEigenChain>(state); }
 
 // Jacobian alone: the frames of every ring posture are computed beforehand, so only
 // frame_jacobian is timed.

@@ -3,9 +3,12 @@
 #include "manikin/manikin.hpp"
 #include "manikin/scenario.hpp"
 
+#include "support.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace manikin;
+using manikin::test_support::directed_hausdorff;
 
 namespace {
 const std::string dir = std::string(MANIKIN_SOURCE_DIR) + "/examples/office/";
@@ -19,15 +22,6 @@ struct OfficeRun {
   }
 };
 
-double directed_hausdorff(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  double worst = 0;
-  for (const Vec3& p : a) {
-    double best = 1e9;
-    for (const Vec3& q : b) best = std::min(best, (p - q).norm());
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
 
 // How far the target lies beyond the arm's full length from the shoulder (negative: within).
 double beyond_arm(const Scenario& s) {

@@ -1,11 +1,14 @@
 // The design paper's cases (examples/paper/), with the outcomes the paper reports.
 #include "manikin/scenario.hpp"
 
+#include "support.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 using namespace manikin;
+using manikin::test_support::directed_hausdorff;
 
 namespace {
 const std::string dir = std::string(MANIKIN_SOURCE_DIR) + "/examples/paper/";
@@ -27,16 +30,6 @@ struct Case {
   }
 };
 
-// Largest distance from a point of trace a to the nearest point of trace b.
-double directed_hausdorff(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  double worst = 0;
-  for (const Vec3& p : a) {
-    double best = 1e9;
-    for (const Vec3& q : b) best = std::min(best, (p - q).norm());
-    worst = std::max(worst, best);
-  }
-  return worst;
-}
 
 void expect_reached(Case& c, const PlanResult& r) {
   EXPECT_EQ(r.status, PlanStatus::reached) << c.scenario.name << " with " << r.planner;

@@ -102,37 +102,24 @@ class TreeBuilder {
     const std::array<double, 4> q = {0.0, pi / 2, pi, -pi / 2};
     auto Rx = [](double a) { return Mat3(Eigen::AngleAxisd(a, Vec3::UnitX())); };
     auto Rz = [](double a) { return Mat3(Eigen::AngleAxisd(a, Vec3::UnitZ())); };
+    auto fixed_row = [&](const std::string& row_name, int antecedent, double alpha, double theta) {
+      MdhJoint j;
+      j.name = row_name;
+      j.type = JointType::fixed;
+      j.antecedent = antecedent;
+      j.alpha = alpha;
+      j.theta = theta;
+      return add(j);
+    };
     for (double a1 : q)
       for (double t1 : q)
-        if ((Rx(a1) * Rz(t1)).isApprox(target, 1e-9)) {
-          MdhJoint j;
-          j.name = name;
-          j.type = JointType::fixed;
-          j.antecedent = from;
-          j.alpha = a1;
-          j.theta = t1;
-          return add(j);
-        }
+        if ((Rx(a1) * Rz(t1)).isApprox(target, 1e-9)) return fixed_row(name, from, a1, t1);
     for (double a1 : q)
       for (double t1 : q)
         for (double a2 : q)
           for (double t2 : q)
-            if ((Rx(a1) * Rz(t1) * Rx(a2) * Rz(t2)).isApprox(target, 1e-9)) {
-              MdhJoint j;
-              j.name = name + "_a";
-              j.type = JointType::fixed;
-              j.antecedent = from;
-              j.alpha = a1;
-              j.theta = t1;
-              const int mid = add(j);
-              MdhJoint k;
-              k.name = name;
-              k.type = JointType::fixed;
-              k.antecedent = mid;
-              k.alpha = a2;
-              k.theta = t2;
-              return add(k);
-            }
+            if ((Rx(a1) * Rz(t1) * Rx(a2) * Rz(t2)).isApprox(target, 1e-9))
+              return fixed_row(name, fixed_row(name + "_a", from, a1, t1), a2, t2);
     throw std::logic_error("manikin: cannot realign " + name);
   }
 
