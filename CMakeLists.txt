@@ -42,17 +42,50 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   list(APPEND MANIKIN_WARNINGS -Wno-restrict)
 endif()
 
-# The library: one folder per concept under src/, public headers in include/manikin/.
-file(GLOB MANIKIN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*/*.cpp)
-add_library(manikin STATIC ${MANIKIN_SOURCES})
-target_include_directories(manikin PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_include_directories(manikin SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS})
-target_compile_options(manikin PRIVATE ${MANIKIN_WARNINGS})
-target_link_libraries(manikin PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} Boost::filesystem Boost::system
-                      yaml-cpp nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
-target_link_libraries(manikin PRIVATE mujoco::mujoco)
-# Embree (visibility ray casting) stays behind src/ergo/visibility.cpp: private.
-target_link_libraries(manikin PRIVATE embree)
+find_package(TBB REQUIRED)          # oneTBB: parallel members and strategies (study layer)
+
+option(MANIKIN_TSAN "Build with ThreadSanitizer (make tsan)" OFF)
+if(MANIKIN_TSAN)
+  add_compile_options(-fsanitize=thread -g)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# The library: one static library per layer (docs/ARCHITECTURE.md), each linking only the
+# layers below it and, PRIVATE, the third-party library it hides (FCL behind collision, OMPL
+# behind plan, MuJoCo behind physics, Embree behind ergo, TBB behind study, yaml-cpp behind io).
+# Which headers a layer's sources may include is checked by scripts/check-layers.py (a test).
+add_library(manikin_core INTERFACE)
+target_include_directories(manikin_core INTERFACE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(manikin_core INTERFACE Eigen3::Eigen Threads::Threads)
+
+# manikin_layer(NAME FOLDER PUBLIC_DEPS... [PRIVATE private_deps...])
+function(manikin_layer name folder)
+  cmake_parse_arguments(L "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/${folder}/*.cpp)
+  add_library(${name} STATIC ${sources})
+  target_compile_options(${name} PRIVATE ${MANIKIN_WARNINGS})
+  target_link_libraries(${name} PUBLIC manikin_core ${L_PUBLIC})
+  if(L_PRIVATE)
+    target_link_libraries(${name} PRIVATE ${L_PRIVATE})
+  endif()
+endfunction()
+
+manikin_layer(manikin_kinematics kinematics)
+manikin_layer(manikin_body body PUBLIC manikin_kinematics)
+manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
+manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
+manikin_layer(manikin_plan plan PUBLIC manikin_collision PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
+target_include_directories(manikin_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+manikin_layer(manikin_physics physics PUBLIC manikin_plan PRIVATE mujoco::mujoco)
+manikin_layer(manikin_ergo ergo PUBLIC manikin_plan PRIVATE embree)
+manikin_layer(manikin_render render PUBLIC manikin_plan)
+manikin_layer(manikin_study study PUBLIC manikin_render PRIVATE TBB::tbb)
+manikin_layer(manikin_evaluate evaluate PUBLIC manikin_study manikin_physics manikin_ergo nlohmann_json::nlohmann_json)
+manikin_layer(manikin_io io PUBLIC manikin_evaluate nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+
+# Everything, for the apps, tests, benchmarks and tools.
+add_library(manikin INTERFACE)
+target_link_libraries(manikin INTERFACE manikin_io)
 
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/manikin/main.cpp)
   message(FATAL_ERROR "apps/manikin/main.cpp is missing")
@@ -93,8 +126,15 @@ if(MANIKIN_BUILD_TESTS)
     add_dependencies(${name} manikin_cli)
     gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
   endforeach()
-  # The physics tests also open the exported MJCF with MuJoCo itself.
+  # The physics tests also open the exported MJCF with MuJoCo itself; the collision tests
+  # compare with plain FCL.
   target_link_libraries(test_physics PRIVATE mujoco::mujoco)
+  target_link_libraries(test_collision PRIVATE fcl)
+  # The layering: no source includes a header of a layer above its own.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_FOUND)
+    add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/check-layers.py ${CMAKE_SOURCE_DIR})
+  endif()
 endif()
 
 if(MANIKIN_BUILD_BENCH)
@@ -110,6 +150,8 @@ if(MANIKIN_BUILD_BENCH)
   endforeach()
   # MuJoCo's forward kinematics is the kinematics benchmark's peer (it calls MuJoCo directly).
   target_link_libraries(bench_kinematics PRIVATE mujoco::mujoco)
+  target_link_libraries(bench_collision PRIVATE fcl)
+  target_link_libraries(bench_manikin PRIVATE fcl)
   if(EXISTS ${CMAKE_SOURCE_DIR}/bench/compare_planners.cpp)
     add_executable(compare_planners bench/compare_planners.cpp)
     target_compile_options(compare_planners PRIVATE ${MANIKIN_WARNINGS})

@@ -4,7 +4,7 @@ JOBS  ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 MANIKIN = $(BUILD)/bin/manikin
 
-.PHONY: all deps configure build demo test bench compare clean
+.PHONY: all deps configure build demo test tsan bench compare clean
 
 all: build
 
@@ -23,6 +23,18 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) tsan
+
+# The multi-threaded tests (suites named Threads*) under ThreadSanitizer, in their own build:
+# the library and the three test programs that hold them.
+TSAN_BUILD ?= build-tsan
+TSAN_TESTS = test_collision test_visibility test_parallel test_soo_planner
+tsan: deps
+	cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMANIKIN_TSAN=ON -DMANIKIN_BUILD_BENCH=OFF
+	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_TESTS)
+	set -e; for t in $(TSAN_TESTS); do \
+	  TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" $(TSAN_BUILD)/$$t --gtest_filter='Threads*'; \
+	done
 
 bench: build
 	$(BUILD)/bin/bench_kinematics
@@ -35,4 +47,4 @@ compare: build
 	$(BUILD)/bin/compare_planners --out docs/planner-comparison.md
 
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) $(TSAN_BUILD) out

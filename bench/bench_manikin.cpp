@@ -1,5 +1,5 @@
 // The virtual human: make_manikin(member_from_description("female P5")), 28 DOF, 63 frames, its
-// capsule body parts (printed at the end). Three questions, each with a peer run alongside where
+// capsule body parts (printed at the end). These questions, each with a peer run alongside where
 // there is one:
 //
 //   fk/...            forward kinematics of every frame at random postures within the limits;
@@ -8,7 +8,16 @@
 //                     self-collision off and on, against the same question put straight to FCL;
 //   motion/...        motion_is_free for a single-joint step of 3 deg of the right elbow and of
 //                     the lumbar flexion (self-collision on, 2 mm resolution), against FCL
-//                     checking the same motion posture by posture at the resolution.
+//                     checking the same motion posture by posture at the resolution;
+//   housing/...       the same posture and motion questions for the P50 man in front of the
+//                     housing of examples/maintenance/housing-male-p50-guide.yaml (11 boxes
+//                     around his right hand and arm, self-collision on, 5 mm resolution as in
+//                     the example): the planner's heavy case, where most of the work is
+//                     capsules against boxes;
+//   model/...         making a collision model of the P5 woman on the desk scene: with a scene
+//                     geometry of its own (the desk's BVH built each time) and on one shared
+//                     scene geometry (what a population or a set of strategies does), and
+//                     making a workspace (CollisionData) of it.
 //
 //   build/bin/bench_manikin [--benchmark_repetitions=5 --benchmark_report_aggregates_only=true]
 //
@@ -68,6 +77,11 @@ const Robot& manikin_robot() {
   return r;
 }
 
+const Robot& housing_robot() {
+  static const Robot r = manikin::make_manikin(manikin::member_from_description("male P50"));
+  return r;
+}
+
 // ---- the scene: a desk of about 10 000 triangles ---------------------------------------------
 
 struct DeskInfo {
@@ -100,6 +114,26 @@ Scene desk_scene() {
   return s;
 }
 
+// The housing of examples/maintenance/housing-male-p50-guide.yaml: x 27..62 cm, y -45..5 cm,
+// z 85..135 cm, walls 2 cm thick, a 20 x 20 cm opening in the front wall, a bracket inside, on
+// a stand 84 cm high.
+Scene housing_scene() {
+  Scene s;
+  auto box = [&](const char* name, Vec3 c, Vec3 size) { s.obstacles.push_back(manikin::make_box(name, 0.01 * c, 0.01 * size)); };
+  box("front_top", {28, -20, 128.5}, {2, 50, 13});
+  box("front_bottom", {28, -20, 93.5}, {2, 50, 17});
+  box("front_right", {28, -37.5, 112}, {2, 15, 20});
+  box("front_left", {28, -2.5, 112}, {2, 15, 20});
+  box("back", {61, -20, 110}, {2, 50, 50});
+  box("top", {44.5, -20, 134}, {35, 50, 2});
+  box("bottom", {44.5, -20, 86}, {35, 50, 2});
+  box("side_right", {44.5, -44, 110}, {35, 2, 50});
+  box("side_left", {44.5, 4, 110}, {35, 2, 50});
+  box("bracket", {37, -20, 124.5}, {2, 30, 17});
+  box("stand", {44.5, -20, 42}, {35, 50, 84});
+  return s;
+}
+
 // ---- the peers: the same geometry, straight to FCL --------------------------------------------
 
 fcl::Transform3d to_fcl(const Frame& f) {
@@ -121,16 +155,21 @@ struct FclWorld {
 
   explicit FclWorld(const CollisionModel& m) : self(m.options().self_collision), kin(m.kinematics()) {
     for (const Obstacle& o : m.scene().obstacles) {
-      std::vector<Vec3> v;
-      std::vector<std::array<int, 3>> t;
-      manikin::obstacle_triangles(o, v, t);  // world coordinates
-      std::vector<fcl::Triangle> tris;
-      for (const auto& x : t) tris.emplace_back(x[0], x[1], x[2]);
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(v.size()));
-      bvh->addSubModel(v, tris);
-      bvh->endModel();
-      obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(bvh, fcl::Transform3d::Identity()));
+      if (o.kind == Obstacle::Kind::box) {  // boxes as FCL boxes, as the collision world has them
+        obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(o.size),
+                                                                    to_fcl(Frame::from_pose(o.pose))));
+      } else {  // the desk: one triangle BVH
+        std::vector<Vec3> v;
+        std::vector<std::array<int, 3>> t;
+        manikin::obstacle_triangles(o, v, t);  // world coordinates
+        std::vector<fcl::Triangle> tris;
+        for (const auto& x : t) tris.emplace_back(x[0], x[1], x[2]);
+        auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(v.size()));
+        bvh->addSubModel(v, tris);
+        bvh->endModel();
+        obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(bvh, fcl::Transform3d::Identity()));
+      }
       obstacles.back()->computeAABB();
       scene_manager.registerObject(obstacles.back().get());
     }
@@ -247,11 +286,10 @@ struct PostureCase {
   double touching_share = 0;  // of the postures drawn
 };
 
-std::unique_ptr<PostureCase> make_posture_case(bool self, unsigned seed) {
+std::unique_ptr<PostureCase> make_posture_case(const Robot& robot, Scene scene, const CollisionOptions& opt,
+                                               unsigned seed) {
   auto c = std::make_unique<PostureCase>();
-  CollisionOptions opt;
-  opt.self_collision = self;
-  c->model = std::make_unique<CollisionModel>(manikin_robot(), desk_scene(), opt);
+  c->model = std::make_unique<CollisionModel>(robot, std::move(scene), opt);
   CollisionData data(*c->model);
   std::mt19937 rng(seed);
   int drawn = 0, touching = 0;
@@ -276,8 +314,24 @@ std::unique_ptr<PostureCase> make_posture_case(bool self, unsigned seed) {
 std::unique_ptr<PostureCase> posture_cases[2];  // self-collision off, on (built when first used)
 const PostureCase& posture_case(bool self) {
   auto& c = posture_cases[self];
-  if (!c) c = make_posture_case(self, self ? 32u : 31u);
+  CollisionOptions opt;
+  opt.self_collision = self;
+  if (!c) c = make_posture_case(manikin_robot(), desk_scene(), opt, self ? 32u : 31u);
   return *c;
+}
+
+// The P50 man in front of the housing, as the maintenance example has him.
+CollisionOptions housing_options() {
+  CollisionOptions opt;
+  opt.self_collision = true;
+  opt.resolution = 0.005;
+  return opt;
+}
+
+std::unique_ptr<PostureCase> housing_posture;
+const PostureCase& housing_posture_case() {
+  if (!housing_posture) housing_posture = make_posture_case(housing_robot(), housing_scene(), housing_options(), 33u);
+  return *housing_posture;
 }
 
 struct MotionCase {
@@ -287,11 +341,10 @@ struct MotionCase {
 };
 
 // Steps of 3 deg of one joint (up or down at random, within the limits) from free postures.
-std::unique_ptr<MotionCase> make_motion_case(int dof, unsigned seed) {
+std::unique_ptr<MotionCase> make_motion_case(const Robot& robot, Scene scene, const CollisionOptions& opt, int dof,
+                                             unsigned seed) {
   auto c = std::make_unique<MotionCase>();
-  CollisionOptions opt;
-  opt.self_collision = true;
-  c->model = std::make_unique<CollisionModel>(manikin_robot(), desk_scene(), opt);
+  c->model = std::make_unique<CollisionModel>(robot, std::move(scene), opt);
   const CollisionModel& m = *c->model;
   CollisionData data(m);
   FclWorld peer(m);
@@ -328,7 +381,16 @@ constexpr int kElbow = 9, kLumbar = 0;  // r_elbow_flexion, lumbar_flexion (mani
 std::map<int, std::unique_ptr<MotionCase>> motion_cases;  // by dof (built when first used)
 const MotionCase& motion_case(int dof) {
   auto& c = motion_cases[dof];
-  if (!c) c = make_motion_case(dof, 40u + static_cast<unsigned>(dof));
+  CollisionOptions opt;
+  opt.self_collision = true;
+  if (!c) c = make_motion_case(manikin_robot(), desk_scene(), opt, dof, 40u + static_cast<unsigned>(dof));
+  return *c;
+}
+
+std::map<int, std::unique_ptr<MotionCase>> housing_motion_cases;  // by dof
+const MotionCase& housing_motion_case(int dof) {
+  auto& c = housing_motion_cases[dof];
+  if (!c) c = make_motion_case(housing_robot(), housing_scene(), housing_options(), dof, 60u + static_cast<unsigned>(dof));
   return *c;
 }
 
@@ -376,7 +438,9 @@ void bench_posture(benchmark::State& state, const PostureCase& c, const std::vec
     benchmark::DoNotOptimize(hit);
   }
   state.counters["touching"] = static_cast<double>(hits) / kRing;
-  state.counters["desk_tris"] = desk_info.triangles;
+  size_t triangles = 0;  // the desk's (the housing has none: boxes)
+  for (const Obstacle& o : m.scene().obstacles) triangles += o.triangles.size();
+  state.counters["desk_tris"] = static_cast<double>(triangles);
 }
 
 void bench_motion(benchmark::State& state, const MotionCase& c, const std::vector<std::pair<VecX, VecX>>& ring,
@@ -406,6 +470,31 @@ void bench_motion(benchmark::State& state, const MotionCase& c, const std::vecto
   const double iters = static_cast<double>(state.iterations());
   state.counters["intervals"] = static_cast<double>(intervals) / kRing;
   state.counters["checks"] = static_cast<double>(impl == Impl::manikin ? data.posture_checks : peer_checks) / iters;
+}
+
+// Making a collision model of the P5 woman on the desk scene (with self-collision): its own
+// scene geometry each time, or one shared; and making a workspace of it.
+void bench_model(benchmark::State& state, bool shared) {
+  const Scene scene = desk_scene();
+  const auto geometry = manikin::make_scene_geometry(scene);
+  CollisionOptions opt;
+  opt.self_collision = true;
+  for (auto _ : state) {
+    auto m = shared ? std::make_unique<CollisionModel>(manikin_robot(), geometry, opt)
+                    : std::make_unique<CollisionModel>(manikin_robot(), scene, opt);
+    benchmark::DoNotOptimize(m.get());
+  }
+  state.counters["desk_tris"] = desk_info.triangles;
+}
+
+void bench_workspace(benchmark::State& state) {
+  CollisionOptions opt;
+  opt.self_collision = true;
+  const CollisionModel m(manikin_robot(), manikin::make_scene_geometry(desk_scene()), opt);
+  for (auto _ : state) {
+    CollisionData data(m);
+    benchmark::DoNotOptimize(&data);
+  }
 }
 
 // ---- the ratio table ----------------------------------------------------------------------
@@ -484,6 +573,29 @@ void register_all() {
     add(base + "/blocked_step",
         [dof](benchmark::State& s, Impl i) { bench_motion(s, motion_case(dof), motion_case(dof).blocked_steps, false, i); });
   }
+  add("housing/posture/mixed", [](benchmark::State& s, Impl i) {
+    bench_posture(s, housing_posture_case(), housing_posture_case().mixed, i);
+  });
+  add("housing/posture/free", [](benchmark::State& s, Impl i) {
+    bench_posture(s, housing_posture_case(), housing_posture_case().free, i);
+  });
+  add("housing/posture/touching", [](benchmark::State& s, Impl i) {
+    bench_posture(s, housing_posture_case(), housing_posture_case().touching, i);
+  });
+  for (int dof : {kElbow, kLumbar}) {
+    const std::string base = std::string("housing/motion/") + (dof == kElbow ? "r_elbow_3deg" : "lumbar_flexion_3deg");
+    add(base + "/free_step", [dof](benchmark::State& s, Impl i) {
+      bench_motion(s, housing_motion_case(dof), housing_motion_case(dof).free_steps, true, i);
+    });
+    add(base + "/blocked_step", [dof](benchmark::State& s, Impl i) {
+      bench_motion(s, housing_motion_case(dof), housing_motion_case(dof).blocked_steps, false, i);
+    });
+  }
+  benchmark::RegisterBenchmark("model/own_scene", [](benchmark::State& s) { bench_model(s, false); })
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("model/shared_scene", [](benchmark::State& s) { bench_model(s, true); })
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("model/workspace", bench_workspace)->Unit(benchmark::kMicrosecond);
 }
 
 }  // namespace
@@ -501,6 +613,15 @@ int main(int argc, char** argv) {
                   "triangles, top at %.3f m, front edge at x = %.2f m)\n",
                   self ? "on" : "off", 100 * posture_cases[self]->touching_share, manikin_robot().links.size(),
                   desk_info.triangles, desk_info.top, desk_info.front);
+  if (housing_posture)
+    std::printf("housing posture ring: %.0f %% of the postures drawn touch (the P50 man, %zu body parts, 11 boxes, "
+                "self-collision on)\n",
+                100 * housing_posture->touching_share, housing_robot().links.size());
+  for (const auto& [dof, c] : housing_motion_cases)
+    if (c && c->disagreements)
+      std::printf("housing motion rings, dof %d: %d sampled motions judged differently by the continuous and the dense "
+                  "check (grazing contacts), left out\n",
+                  dof, c->disagreements);
   for (const auto& [dof, c] : motion_cases)
     if (c && c->disagreements)
       std::printf("motion rings, dof %d: %d sampled motions judged differently by the continuous and the dense check "

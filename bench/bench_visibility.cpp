@@ -20,9 +20,14 @@
 //                body's Embree commit and the rays: one frame of a trajectory.
 //   Commit:      alternating postures with no samples: the per-posture cost alone.
 //   Sample:      drawing the 500 area-weighted samples of the counter.
-//   Build:       the VisibilityModel (the scene's BVH) and one VisibilityData.
+//   Threads:     Cached/500/0 from 1 and 2 threads at once on the one shared model, each with
+//                its own VisibilityData (per thread time; Embree's traversal is read-only).
+//   BuildScene:  the VisibilityScene (the obstacles' BVH): once per design.
+//   BuildMember: a member's VisibilityModel on the shared scene and one VisibilityData.
+//   Build:       a VisibilityModel with a scene of its own (the BVH) and one VisibilityData.
 #include "manikin/manikin.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 #include "manikin/visibility.hpp"
 
 #include <benchmark/benchmark.h>
@@ -95,7 +100,7 @@ const Kitchen& kitchen() {
 struct World {
   VisibilityModel model;
   VisibilityData data;
-  World() : model(kitchen().robot, kitchen().scene), data(model) {}
+  World() : model(kitchen().robot, make_visibility_scene(kitchen().scene)), data(model) {}
 };
 
 World& world() {
@@ -182,6 +187,38 @@ void BM_Sample(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Sample)->Unit(benchmark::kMicrosecond);
+
+// Every thread evaluates with a workspace of its own on the one model.
+void BM_VisibilityThreads(benchmark::State& state) {
+  World& w = world();
+  const VisibilityTarget t = target_from_obstacle(w.model, "counter", 500, 1);
+  VisibilityData data(w.model);
+  VisibilityResult r = visibility(w.model, data, kitchen().q, t);
+  for (auto _ : state) {
+    r = visibility(w.model, data, kitchen().q, t);
+    keep(r.optimal_percent);
+  }
+  if (state.thread_index() == 0) report(state, r);
+}
+BENCHMARK(BM_VisibilityThreads)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+void BM_BuildScene(benchmark::State& state) {
+  for (auto _ : state) {
+    const std::shared_ptr<const VisibilityScene> scene = make_visibility_scene(kitchen().scene);
+    benchmark::DoNotOptimize(scene.get());
+  }
+}
+BENCHMARK(BM_BuildScene)->Unit(benchmark::kMillisecond);
+
+void BM_BuildMember(benchmark::State& state) {
+  const std::shared_ptr<const VisibilityScene> scene = world().model.visibility_scene();
+  for (auto _ : state) {
+    VisibilityModel model(kitchen().robot, scene);
+    VisibilityData data(model);
+    benchmark::DoNotOptimize(&data);
+  }
+}
+BENCHMARK(BM_BuildMember)->Unit(benchmark::kMicrosecond);
 
 void BM_Build(benchmark::State& state) {
   for (auto _ : state) {

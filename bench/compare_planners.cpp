@@ -25,7 +25,8 @@
 // Scenes with `planner.active` (the office: the manikin's right arm, with or without the
 // torso) are planned over those joints by every planner, RRT-Connect included (OMPL's state
 // space and its IK goal postures cover only them); the other joints keep the start posture.
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -140,8 +141,8 @@ Run run_once(const Scenario& scenario, const CollisionModel& world, const Collis
   PlanProblem problem;
   problem.world = &world;
   problem.start = scenario.start;
-  problem.target = scenario.target;
-  problem.tolerance = scenario.tolerance;
+  problem.goal.target = scenario.target;
+  problem.goal.tolerance = scenario.tolerance;
   PlanResult copy;
   copy.path = res.path;
   const double c1 = cpu_now_ms();

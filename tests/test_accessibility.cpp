@@ -1,4 +1,5 @@
 // Accessibility: distinct solutions (N) and the share of a population that reaches.
+#include "manikin/scenario_file.hpp"
 #include "manikin/accessibility.hpp"
 
 #include <gtest/gtest.h>

@@ -6,9 +6,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
+#include <thread>
+#include <vector>
 
 using namespace manikin;
 
@@ -268,7 +272,9 @@ Scene manikin_scene() {
 // Every link against every obstacle (and every non-adjacent pair of links), fcl::collide with
 // no culling of any kind: the plain check.
 struct PlainFcl {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles, links;
+  // distance_obstacles: the same, but convex meshes as triangle BVHs (FCL's distance to an
+  // fcl::Convex is not exact near contact: the collision world measures these on a BVH).
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> obstacles, distance_obstacles, links;
   std::vector<Frame> offsets;
   std::vector<int> frames;
   std::vector<std::pair<int, int>> self_pairs;
@@ -276,28 +282,35 @@ struct PlainFcl {
   KinematicData kin;
 
   explicit PlainFcl(const CollisionModel& m) : self(m.options().self_collision), kin(m.kinematics()) {
+    auto bvh_of = [](const Obstacle& o) {
+      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> tris;
+      for (const auto& x : o.triangles) tris.emplace_back(x[0], x[1], x[2]);
+      bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(o.vertices.size()));
+      bvh->addSubModel(o.vertices, tris);
+      bvh->endModel();
+      return bvh;
+    };
     for (const Obstacle& o : m.scene().obstacles) {
-      std::shared_ptr<fcl::CollisionGeometryd> g;
+      std::shared_ptr<fcl::CollisionGeometryd> g, gd;
       if (o.kind == Obstacle::Kind::box) {
         g = std::make_shared<fcl::Boxd>(o.size);
+      } else if (o.kind == Obstacle::Kind::sphere) {
+        g = std::make_shared<fcl::Sphered>(o.radius);
       } else if (o.convex) {
         auto verts = std::make_shared<std::vector<fcl::Vector3d>>(o.vertices.begin(), o.vertices.end());
         auto faces = std::make_shared<std::vector<int>>();
         for (const auto& x : o.triangles) faces->insert(faces->end(), {3, x[0], x[1], x[2]});
         g = std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
+        gd = bvh_of(o);
       } else {
-        auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-        std::vector<fcl::Triangle> tris;
-        for (const auto& x : o.triangles) tris.emplace_back(x[0], x[1], x[2]);
-        bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(o.vertices.size()));
-        bvh->addSubModel(o.vertices, tris);
-        bvh->endModel();
-        g = bvh;
+        g = bvh_of(o);
       }
       fcl::Transform3d T = fcl::Transform3d::Identity();
       T.linear() = o.pose.linear();
       T.translation() = o.pose.translation();
       obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(g, T));
+      distance_obstacles.push_back(std::make_unique<fcl::CollisionObjectd>(gd ? gd : g, T));
     }
     for (const LinkShape& s : m.robot().links) {
       const Vec3 axis = s.b - s.a;  // the manikin's parts are capsules
@@ -317,7 +330,7 @@ struct PlainFcl {
           self_pairs.emplace_back(a, b);
   }
 
-  bool collides(const CollisionModel& m, const VecX& q) {
+  void place(const CollisionModel& m, const VecX& q) {
     forward_kinematics(m.kinematics(), kin, q);
     for (size_t i = 0; i < links.size(); ++i) {
       const Frame F = kin.frames[frames[i]] * offsets[i];
@@ -325,7 +338,12 @@ struct PlainFcl {
       T.linear() = F.R;
       T.translation() = F.p;
       links[i]->setTransform(T);
+      links[i]->computeAABB();
     }
+  }
+
+  bool collides(const CollisionModel& m, const VecX& q) {
+    place(m, q);
     auto hit = [](const fcl::CollisionObjectd* a, const fcl::CollisionObjectd* b) {
       fcl::CollisionRequestd request;
       request.gjk_solver_type = fcl::GST_LIBCCD;
@@ -339,6 +357,25 @@ struct PlainFcl {
       for (const auto& [a, b] : self_pairs)
         if (hit(links[a].get(), links[b].get())) return true;
     return false;
+  }
+
+  // The smallest FCL distance (FCL's own GJK, as the collision world asks it) over every link
+  // and obstacle pair and every self pair; 0 when in contact.
+  double distance(const CollisionModel& m, const VecX& q) {
+    place(m, q);
+    auto dist = [](const fcl::CollisionObjectd* a, const fcl::CollisionObjectd* b) {
+      fcl::DistanceRequestd request;
+      request.gjk_solver_type = fcl::GST_INDEP;
+      fcl::DistanceResultd result;
+      const double d = fcl::distance(a, b, request, result);
+      return d <= 1e-12 ? 0.0 : d;
+    };
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& l : links)
+      for (const auto& o : distance_obstacles) best = std::min(best, dist(l.get(), o.get()));
+    if (self)
+      for (const auto& [a, b] : self_pairs) best = std::min(best, dist(links[a].get(), links[b].get()));
+    return best;
   }
 
   // Every posture of the resolution grid of q0 -> q1, q1 included.
@@ -458,4 +495,302 @@ TEST(Collision, ManikinMotionChecksAgreeWithPlainFcl) {
   }
   EXPECT_GT(refused, motions / 20);
   EXPECT_GT(accepted, motions / 2);
+}
+
+// ---- The manikin among boxes (the maintenance example's housing): the exact capsule-box culling
+
+namespace {
+
+const Robot& p50() {
+  static const Robot r = make_manikin(member_from_description("male P50"));
+  return r;
+}
+
+// The housing of examples/maintenance/housing-male-p50-guide.yaml (walls 2 cm thick around a
+// 20 x 20 cm opening, a bracket inside, the stand below), plus a turned box and a ball beside
+// the manikin: boxes where the hands and arms work, most of them within FCL's loose bounding
+// boxes of the arm's capsules.
+Scene housing_scene() {
+  Scene s;
+  auto box = [&](const char* name, Vec3 c, Vec3 size) { s.obstacles.push_back(make_box(name, c * cm, size * cm)); };
+  box("front_top", {28, -20, 128.5}, {2, 50, 13});
+  box("front_bottom", {28, -20, 93.5}, {2, 50, 17});
+  box("front_right", {28, -37.5, 112}, {2, 15, 20});
+  box("front_left", {28, -2.5, 112}, {2, 15, 20});
+  box("back", {61, -20, 110}, {2, 50, 50});
+  box("top", {44.5, -20, 134}, {35, 50, 2});
+  box("bottom", {44.5, -20, 86}, {35, 50, 2});
+  box("side_right", {44.5, -44, 110}, {35, 2, 50});
+  box("side_left", {44.5, 4, 110}, {35, 2, 50});
+  box("bracket", {37, -20, 124.5}, {2, 30, 17});
+  box("stand", {44.5, -20, 42}, {35, 50, 84});
+  const Mat3 turn = (Eigen::AngleAxisd(0.5, Vec3::UnitZ()) * Eigen::AngleAxisd(0.3, Vec3::UnitX())).toRotationMatrix();
+  s.obstacles.push_back(make_box("shelf", Vec3(0.10, 0.40, 1.05), Vec3(0.30, 0.12, 0.03), turn));
+  s.obstacles.push_back(make_sphere("ball", Vec3(0.25, 0.30, 0.85), 0.08));
+  return s;
+}
+
+// Random postures and random walks from free ones (as ManikinChecksAgreeWithPlainFcl).
+std::vector<VecX> walk_postures(const KinematicModel& km, const CollisionModel& world, PlainFcl& plain, int count,
+                                unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::uniform_int_distribution<int> joint(0, km.num_dof() - 1);
+  std::vector<VecX> out;
+  VecX q = work_posture(km, rng);
+  for (int t = 0; t < count; ++t) {
+    VecX next = q;
+    if (t % 4 == 0) {
+      next = work_posture(km, rng);
+    } else {
+      const int moves = 1 + static_cast<int>(u(rng) * 3);
+      for (int m = 0; m < moves; ++m) {
+        const int k = joint(rng);
+        const double span = km.upper_limits()[k] - km.lower_limits()[k];
+        next[k] = std::clamp(next[k] + (u(rng) - 0.5) * span * (u(rng) < 0.5 ? 0.05 : 0.5), km.lower_limits()[k],
+                             km.upper_limits()[k]);
+      }
+    }
+    out.push_back(next);
+    if (!plain.collides(world, next)) q = next;
+  }
+  return out;
+}
+
+// Single-joint steps of 3 to 20 deg from free postures, half of them close to contact (as
+// ManikinMotionChecksAgreeWithPlainFcl), four from each start posture.
+std::vector<std::pair<VecX, VecX>> near_motions(const KinematicModel& km, const CollisionModel& world,
+                                                PlainFcl& plain, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int dofs[] = {0, 1, 6, 7, 8, 9, 11, 13, 16, 20, 23};
+  std::vector<std::pair<VecX, VecX>> out;
+  int starts = 0;
+  while (static_cast<int>(out.size()) < count) {
+    VecX q0 = work_posture(km, rng);
+    if (plain.collides(world, q0)) continue;
+    if (starts++ % 2 == 0) {
+      VecX qc = work_posture(km, rng);
+      if (!plain.collides(world, qc)) continue;
+      for (int b = 0; b < 10; ++b) {
+        const VecX mid = 0.5 * (q0 + qc);
+        (plain.collides(world, mid) ? qc : q0) = mid;
+      }
+    }
+    for (int c = 0; c < 4; ++c) {
+      const int k = dofs[static_cast<int>(u(rng) * std::size(dofs)) % std::size(dofs)];
+      VecX q1 = q0;
+      q1[k] = std::clamp(q0[k] + (u(rng) < 0.5 ? -1 : 1) * (3 + 17 * u(rng)) * deg, km.lower_limits()[k],
+                         km.upper_limits()[k]);
+      out.emplace_back(q0, q1);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Collision, ManikinAmongBoxesAgreesWithPlainFcl) {
+  // The P50 man among the housing's boxes, self-collision on: in_collision (kept and fresh
+  // workspaces) gives the plain check's answer, min_distance the plain smallest FCL distance
+  // bit for bit (the culled pairs and the obstacles left out by their exact lower bounds
+  // change neither), and motion_is_free the plain dense check's answer.
+  CollisionOptions opt;
+  opt.self_collision = true;
+  opt.resolution = 0.005;
+  const CollisionModel world(p50(), housing_scene(), opt);
+  CollisionData data(world);
+  PlainFcl plain(world);
+  const KinematicModel& km = world.kinematics();
+  int hits = 0, near = 0;
+  const std::vector<VecX> postures = walk_postures(km, world, plain, 2400, 80);
+  for (size_t t = 0; t < postures.size(); ++t) {
+    const VecX& q = postures[t];
+    const bool expect = plain.collides(world, q);
+    CollisionData fresh(world);
+    ASSERT_EQ(in_collision(world, data, q), expect) << "posture " << t;
+    ASSERT_EQ(in_collision(world, fresh, q), expect) << "posture " << t;
+    hits += expect;
+    if (t % 3 == 0) {
+      const double d = plain.distance(world, q);
+      ASSERT_EQ(min_distance(world, data, q), d) << "posture " << t;
+      near += d > 0 && d < 0.01;
+    }
+  }
+  EXPECT_GT(hits, 120);
+  EXPECT_LT(hits, 2200);
+  EXPECT_GT(near, 50);  // many postures within 1 cm, where the bounds are tight
+  int accepted = 0, refused = 0;
+  const auto motions = near_motions(km, world, plain, 1200, 81);
+  for (size_t m = 0; m < motions.size(); ++m) {
+    const auto& [q0, q1] = motions[m];
+    CollisionData fresh(world);
+    const bool free = motion_is_free(world, data, q0, q1);
+    ASSERT_EQ(motion_is_free(world, fresh, q0, q1), free) << "motion " << m;
+    ASSERT_EQ(plain.motion_free(world, q0, q1), free) << "motion " << m;
+    ++(free ? accepted : refused);
+  }
+  EXPECT_GT(refused, 60);
+  EXPECT_GT(accepted, 600);
+}
+
+TEST(Collision, CapsuleAgainstBoxCullingAgreesWithFcl) {
+  // One capsule against one turned box at random poses, half of them moved to within about
+  // 0.5 mm of contact (either side): in_collision gives libccd's answer (so wherever the
+  // exact segment-box distance lets the collision world skip FCL, FCL finds no contact
+  // either), and min_distance FCL's distance, bit for bit.
+  std::mt19937 rng(83);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  const Vec3 size(0.30, 0.10, 0.04);
+  Scene s;
+  s.obstacles.push_back(make_box("box", Vec3::Zero(), size, turn));
+  fcl::Transform3d Tb = fcl::Transform3d::Identity();
+  Tb.linear() = turn;
+  fcl::CollisionObjectd box(std::make_shared<fcl::Boxd>(size), Tb);
+  // The FCL capsule of segment a-b, placed as the collision world places a link's.
+  auto capsule = [](const Vec3& a, const Vec3& b, double radius) {
+    const Vec3 ab = b - a;
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), ab / ab.norm()).toRotationMatrix();
+    T.translation() = 0.5 * (a + b);
+    return std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Capsuled>(radius, ab.norm()), T);
+  };
+  auto fcl_distance = [&](const fcl::CollisionObjectd& cap, fcl::DistanceResultd& result) {
+    fcl::DistanceRequestd request;
+    request.gjk_solver_type = fcl::GST_INDEP;
+    request.enable_nearest_points = true;
+    const double d = fcl::distance(&cap, &box, request, result);
+    return d <= 1e-12 ? 0.0 : d;
+  };
+  int touching = 0, close = 0, at_margin = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double radius = 0.01 + 0.05 * (u(rng) + 1.0), len = 0.02 + 0.1 * (u(rng) + 1.0);
+    const Vec3 centre(0.25 * u(rng), 0.12 * u(rng), 0.12 * u(rng));
+    const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
+    Vec3 a = centre - 0.5 * len * axis, b = centre + 0.5 * len * axis;
+    if (t % 2 == 1) {
+      // Towards (or away from) the box, to a distance of about eps from it.
+      fcl::DistanceResultd near;
+      const double d = fcl_distance(*capsule(a, b, radius), near);
+      if (d > 1e-3) {
+        const double eps = 5e-4 * u(rng);
+        const Vec3 shift = (near.nearest_points[1] - near.nearest_points[0]) * (1.0 - eps / d);
+        a += shift;
+        b += shift;
+      }
+    }
+    Robot r;  // the capsule on a prismatic joint held at 0: its frame is the world's
+    r.model = KinematicModel({MdhJoint{"j", -1, JointType::prismatic, 0, 0, 0, 0, -1, 1}});
+    LinkShape c;
+    c.kind = LinkShape::Kind::capsule;
+    c.a = a;
+    c.b = b;
+    c.radius = radius;
+    r.links.push_back(c);
+    const CollisionModel world(r, s);
+    CollisionData data(world);
+    const VecX q = VecX::Zero(1);
+    const auto cap = capsule(a, b, radius);
+    fcl::CollisionRequestd request;
+    request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionResultd result;
+    const bool expect = fcl::collide(cap.get(), &box, request, result) > 0;
+    ASSERT_EQ(in_collision(world, data, q), expect) << "pose " << t;
+    fcl::DistanceResultd dres;
+    const double d = fcl_distance(*cap, dres);
+    ASSERT_EQ(min_distance(world, data, q), d) << "pose " << t;
+    touching += expect;
+    close += !expect && d < 1e-3;
+    at_margin += d > 0.5e-4 && d < 2e-4;  // where the culling's 0.1 mm margin decides
+  }
+  EXPECT_GT(touching, 3000);
+  EXPECT_GT(close, 2000);
+  EXPECT_GT(at_margin, 300);
+}
+
+// ---- One scene geometry shared by several models, and by several threads
+
+TEST(SceneGeometry, SharedByTwoManikinsAnswersAsOwnScene) {
+  // Two members (the P5 woman, the P95 man) on one shared scene geometry answer every question
+  // exactly as models built each with a scene of their own.
+  Scene scene = housing_scene();
+  for (const Obstacle& o : manikin_scene().obstacles) scene.obstacles.push_back(o);  // mesh, prism
+  const auto shared = make_scene_geometry(scene);
+  CollisionOptions opt;
+  opt.self_collision = true;
+  opt.resolution = 0.005;
+  EXPECT_THROW(CollisionModel(p5(), std::shared_ptr<const SceneGeometry>(), opt), std::invalid_argument);
+  const Robot p95 = make_manikin(member_from_description("male P95"));
+  for (const Robot* robot : {&p5(), &p95}) {
+    const CollisionModel on_shared(*robot, shared, opt), own(*robot, scene, opt);
+    EXPECT_EQ(on_shared.scene_geometry(), shared);
+    EXPECT_EQ(&on_shared.scene(), &shared->scene());
+    EXPECT_EQ(on_shared.scene().obstacles.size(), scene.obstacles.size());
+    CollisionData ds(on_shared), dn(own);
+    PlainFcl plain(own);
+    const KinematicModel& km = own.kinematics();
+    int hits = 0;
+    for (const VecX& q : walk_postures(km, own, plain, 800, 90)) {
+      const bool hit = in_collision(own, dn, q);
+      ASSERT_EQ(in_collision(on_shared, ds, q), hit);
+      ASSERT_EQ(min_distance(on_shared, ds, q), min_distance(own, dn, q));
+      hits += hit;
+    }
+    EXPECT_GT(hits, 40);
+    for (const auto& [q0, q1] : near_motions(km, own, plain, 300, 91))
+      ASSERT_EQ(motion_is_free(on_shared, ds, q0, q1), motion_is_free(own, dn, q0, q1));
+  }
+}
+
+TEST(ThreadsCollision, WorkspacesOfOneSharedModelAnswerAsSerial) {
+  // Four threads, each making its own workspace of one shared model (on one shared scene
+  // geometry) and asking in_collision, motion_is_free and min_distance in an order of its own:
+  // every answer equals the one computed serially before. Making a workspace and asking writes
+  // nothing to the model or the scene geometry (run under ThreadSanitizer: --gtest_filter=Threads*).
+  Scene scene = housing_scene();
+  for (const Obstacle& o : manikin_scene().obstacles) scene.obstacles.push_back(o);
+  const auto geometry = make_scene_geometry(scene);
+  CollisionOptions opt;
+  opt.self_collision = true;
+  opt.resolution = 0.005;
+  const CollisionModel world(p50(), geometry, opt);
+  PlainFcl plain(world);
+  const KinematicModel& km = world.kinematics();
+  const std::vector<VecX> postures = walk_postures(km, world, plain, 2000, 95);
+  const auto motions = near_motions(km, world, plain, 400, 96);
+  std::vector<char> hit(postures.size()), free(motions.size());
+  std::vector<double> distance(postures.size() / 4);
+  {
+    CollisionData data(world);
+    for (size_t i = 0; i < postures.size(); ++i) hit[i] = in_collision(world, data, postures[i]);
+    for (size_t i = 0; i < motions.size(); ++i) free[i] = motion_is_free(world, data, motions[i].first, motions[i].second);
+    for (size_t i = 0; i < distance.size(); ++i) distance[i] = min_distance(world, data, postures[4 * i]);
+  }
+  constexpr int kThreads = 4;
+  std::atomic<int> wrong{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      CollisionData data(world);
+      // Each thread starts at another place and mixes the three questions differently.
+      const size_t np = postures.size(), nm = motions.size(), nd = distance.size();
+      for (size_t j = 0; j < np; ++j) {
+        const size_t i = (j + static_cast<size_t>(t) * np / kThreads) % np;
+        if (in_collision(world, data, postures[i]) != static_cast<bool>(hit[i])) ++wrong;
+        if (j % 5 == static_cast<size_t>(t)) {
+          const size_t m = (j / 5 + static_cast<size_t>(t) * 37) % nm;
+          if (motion_is_free(world, data, motions[m].first, motions[m].second) != static_cast<bool>(free[m])) ++wrong;
+        }
+        if (j % 8 == static_cast<size_t>(t)) {
+          const size_t k = (j / 8 + static_cast<size_t>(t) * 11) % nd;
+          if (min_distance(world, data, postures[4 * k]) != distance[k]) ++wrong;
+        }
+      }
+    });
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(wrong.load(), 0);
+  const int hits = static_cast<int>(std::count(hit.begin(), hit.end(), 1));
+  EXPECT_GT(hits, 100);
+  EXPECT_LT(hits, static_cast<int>(postures.size()) - 100);
 }

@@ -1,6 +1,6 @@
 // Inverse kinematics (solve_ik), OMPL RRT-Connect as a planner (plan_rrtconnect), goal-posture
 // sampling, and the automatic escape advisor (EscapeAdvisor) on a trap that stalls plain SOO.
-#include "manikin/plan.hpp"
+#include "manikin/advisor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -92,7 +92,7 @@ PlanProblem wall_problem(const CollisionModel& world) {
   PlanProblem p;
   p.world = &world;
   p.start = Vec3(0.5, 0.0, 0.0);  // end effector at about (0.53, 0.29)
-  p.target = Vec3(0.45, -0.15, 0.0);
+  p.goal.target = Vec3(0.45, -0.15, 0.0);
   return p;
 }
 
@@ -111,7 +111,7 @@ PlanProblem pocket_problem(const CollisionModel& world) {
   PlanProblem p;
   p.world = &world;
   p.start = Vec3(1.2, -0.5, -0.5);
-  p.target = Vec3(0.45, -0.05, 0.0);
+  p.goal.target = Vec3(0.45, -0.05, 0.0);
   return p;
 }
 
@@ -216,7 +216,7 @@ TEST(GoalPostures, FreeDistinctAtTheTargetAndDeterministic) {
   for (size_t i = 0; i < goals.size(); ++i) {
     EXPECT_FALSE(in_collision(world, data, goals[i]));
     EXPECT_TRUE(world.kinematics().within_limits(goals[i]));
-    EXPECT_LE((tip(world.kinematics(), goals[i]) - p.target).norm(), p.tolerance);
+    EXPECT_LE((tip(world.kinematics(), goals[i]) - p.goal.target).norm(), p.goal.tolerance);
     for (size_t j = 0; j < i; ++j) EXPECT_GT((goals[i] - goals[j]).cwiseAbs().maxCoeff(), 1e-3);
   }
   const std::vector<VecX> again = sample_goal_postures(p, 12, 7);
@@ -236,7 +236,7 @@ TEST(RrtConnect, AroundAWall) {
     // that the wall is really in the way of the end effector's straight line.
     const Vec3 a = tip(world.kinematics(), p.start);
     EXPECT_GT(a.y(), 0.0);
-    EXPECT_LT(p.target.y(), 0.0);
+    EXPECT_LT(p.goal.target.y(), 0.0);
   }
   RrtOptions opt;
   opt.seed = 3;
@@ -246,7 +246,7 @@ TEST(RrtConnect, AroundAWall) {
   EXPECT_EQ(r.planner, "rrtconnect");
   ASSERT_EQ(r.status, PlanStatus::reached);
   EXPECT_TRUE(r.collision_free);
-  EXPECT_LE(r.final_distance, p.tolerance);
+  EXPECT_LE(r.final_distance, p.goal.tolerance);
   ASSERT_GE(r.path.size(), 2u);
   EXPECT_EQ(r.path.front(), p.start);
   EXPECT_EQ(r.end_effector.size(), r.path.size());
@@ -301,9 +301,9 @@ TEST(EscapeAdvisor, GetsSooOutOfAPocket) {
               r.stalls[0].effect.c_str());
   EXPECT_EQ(r.status, PlanStatus::reached);
   EXPECT_TRUE(r.collision_free);
-  EXPECT_LE(r.final_distance, p.tolerance);
+  EXPECT_LE(r.final_distance, p.goal.tolerance);
   EXPECT_EQ(r.stalls[0].source, "rrtconnect-escape");
-  EXPECT_EQ(r.stalls[0].intervention, "follow_postures");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::follow_postures);
   EXPECT_TRUE(r.stalls[0].applied);
   expect_path_free(world, r.path);
 }
@@ -335,7 +335,7 @@ TEST(EscapeAdvisor, AdviceIsAFreeGuideFromTheTrappedPosture) {
   std::vector<VecX> path = {stall.posture};
   path.insert(path.end(), a.postures.begin(), a.postures.end());
   expect_path_free(world, path);
-  EXPECT_LE((tip(world.kinematics(), path.back()) - p.target).norm(), p.tolerance);
+  EXPECT_LE((tip(world.kinematics(), path.back()) - p.goal.target).norm(), p.goal.tolerance);
 
   // A second call uses the next seed: still a valid escape.
   const Intervention b = advisor.advise(stall);
@@ -357,7 +357,7 @@ TEST(EscapeAdvisor, NoHelpWhenTheTargetCannotBeReached) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_NE(r.status, PlanStatus::reached);
   ASSERT_FALSE(r.stalls.empty());
-  EXPECT_EQ(r.stalls.back().intervention, "none");
+  EXPECT_EQ(r.stalls.back().intervention, Intervention::Kind::none);
   EXPECT_NE(r.stalls.back().effect.find("no escape"), std::string::npos) << r.stalls.back().effect;
   std::printf("[ escape     ] no way in: %s in %.2f ms; %s\n", to_string(r.status).c_str(), ms,
               r.stalls.back().effect.c_str());

@@ -2,8 +2,9 @@
 // the escape advisor with active_dofs, on the manikin in the office scene (examples/office/):
 // the inactive joints keep their values bit for bit along every path.
 #include "manikin/manikin.hpp"
-#include "manikin/plan.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/advisor.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -56,8 +57,8 @@ PlanProblem mouse_problem(const CollisionModel& world, bool varied = true) {
   PlanProblem p;
   p.world = &world;
   p.start = office_start(varied);
-  p.target = Vec3(0.44, -0.22, 0.98);
-  p.tolerance = 0.01;
+  p.goal.target = Vec3(0.44, -0.22, 0.98);
+  p.goal.tolerance = 0.01;
   return p;
 }
 
@@ -126,7 +127,7 @@ TEST(EscapeSubset, GoalPosturesMoveOnlyTheActiveJoints) {
   for (size_t i = 0; i < goals.size(); ++i) {
     EXPECT_FALSE(in_collision(world, data, goals[i])) << "goal " << i;
     EXPECT_TRUE(world.kinematics().within_limits(goals[i])) << "goal " << i;
-    EXPECT_LE((hand(world.kinematics(), goals[i]) - p.target).norm(), p.tolerance) << "goal " << i;
+    EXPECT_LE((hand(world.kinematics(), goals[i]) - p.goal.target).norm(), p.goal.tolerance) << "goal " << i;
   }
   expect_inactive_held(goals, p.start, kRightArm, "goal postures");
   EXPECT_TRUE(some_active_moved(goals, p.start, kRightArm));
@@ -156,7 +157,7 @@ TEST(EscapeSubset, RrtConnectWithTheRightArmTakesTheMouse) {
                 r.iterations);
     ASSERT_EQ(r.status, PlanStatus::reached) << (r.stalls.empty() ? "" : r.stalls.back().effect);
     EXPECT_TRUE(r.collision_free);
-    EXPECT_LE(r.final_distance, p.tolerance);
+    EXPECT_LE(r.final_distance, p.goal.tolerance);
     ASSERT_GE(r.path.size(), 2u);
     EXPECT_EQ(r.path.front(), p.start);
     expect_inactive_held(r.path, p.start, kRightArm, "RRT-Connect path");
@@ -269,7 +270,7 @@ TEST(EscapeSubset, SooAutoGivesUpWhereTheArmAloneCannotReach) {
               ms, r.stalls.empty() ? "" : r.stalls.back().effect.c_str());
   EXPECT_NE(r.status, PlanStatus::reached);
   ASSERT_FALSE(r.stalls.empty());
-  EXPECT_EQ(r.stalls.back().intervention, "none");
+  EXPECT_EQ(r.stalls.back().intervention, Intervention::Kind::none);
   EXPECT_NE(r.stalls.back().effect.find("no escape"), std::string::npos) << r.stalls.back().effect;
   expect_inactive_held(r.path, s.start, s.soo.active_dofs, "soo-auto path, arm alone");
   EXPECT_LT(ms, 5000.0);

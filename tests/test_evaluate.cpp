@@ -1,6 +1,7 @@
 // `manikin evaluate`: the office case's two women, end to end (plan, time, MuJoCo inverse
 // dynamics and replay, fatigue, RULA, visibility, accessibility) and the files it writes.
 #include "manikin/evaluate.hpp"
+#include "manikin/scenario_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,8 @@
 // (KavrakiLab/motion_bench_maker's kitchen, read from ../shared/data/scenes beside the clone).
 // Skipped when that folder is absent (a user's fresh clone).
 #include "manikin/manikin.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -78,7 +79,7 @@ Reach reach_of(const Scenario& s) {
   Reach r;
   r.arm = (p(f.r_elbow) - p(f.r_shoulder)).norm() + (p(f.r_wrist) - p(f.r_elbow)).norm() +
           (p(f.r_hand) - p(f.r_wrist)).norm();
-  r.to_target = (s.tasks.front().target - p(f.r_shoulder)).norm();
+  r.to_target = (s.tasks.front().goal.target - p(f.r_shoulder)).norm();
   return r;
 }
 }  // namespace

@@ -1,7 +1,8 @@
 // The maintenance example (examples/maintenance/): a part inside a housing, behind a bracket,
 // reached through a 20 x 20 cm opening. SOO alone stalls at the opening; the operator's
 // guide and the automatic escape get through.
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -63,7 +64,7 @@ TEST(Maintenance, TheOperatorsGuideGetsThrough) {
   EXPECT_LE(run.r.final_distance, run.s.tolerance);
   EXPECT_TRUE(inside(final_hand(run)));
   ASSERT_GE(run.r.stalls.size(), 1u);
-  EXPECT_EQ(run.r.stalls[0].intervention, "follow_points");
+  EXPECT_EQ(run.r.stalls[0].intervention, Intervention::Kind::follow_points);
   EXPECT_TRUE(run.r.stalls[0].applied);
   expect_arm_only(run);
 }

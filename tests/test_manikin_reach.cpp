@@ -1,8 +1,9 @@
 // SOO on the virtual human: the right arm (7 DOF) reaches while the rest keeps its posture.
 #include "manikin/anthropometry.hpp"
 #include "manikin/manikin.hpp"
-#include "manikin/plan.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/advisor.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -42,8 +43,8 @@ TEST(ManikinReach, RightArmReachesAndTheRestStays) {
   // single-joint step moves the hand away to first order and the greedy walk stalls at once.
   p.start = body.neutral;
   p.start[arm[3]] = 20 * deg;
-  p.target = kin.frames[km.end_effector()].p;
-  p.tolerance = 0.01;
+  p.goal.target = kin.frames[km.end_effector()].p;
+  p.goal.tolerance = 0.01;
   SooOptions o;
   o.step = 0.05;
   o.active_dofs = arm;

@@ -1,7 +1,8 @@
 // CAD meshes through Assimp: formats, units, placement, errors.
 #include "manikin/collision.hpp"
 #include "manikin/mesh_file.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 

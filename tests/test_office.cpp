@@ -1,7 +1,8 @@
 // The design paper's office case with the virtual human (examples/office/): the P5 and P95
 // women take the mouse and touch a far point of the screen.
 #include "manikin/manikin.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include "support.hpp"
 

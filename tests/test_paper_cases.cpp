@@ -1,5 +1,6 @@
 // The design paper's cases (examples/paper/), with the outcomes the paper reports.
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include "support.hpp"
 
@@ -100,7 +101,7 @@ TEST(PaperCases, Fig11ScriptedGuideReaches) {
   expect_reached(c, r);
   ASSERT_GE(r.stalls.size(), 1u);
   EXPECT_EQ(r.stalls[0].source, "script");
-  EXPECT_EQ(r.stalls[0].intervention, "follow_points");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::follow_points);
 }
 
 TEST(PaperCases, Fig14DefaultStepIsLockedInTheConcavity) {
@@ -140,7 +141,7 @@ TEST(PaperCases, Fig15ScriptedStepChangeReaches) {
   const PlanResult r = c.plan();
   expect_reached(c, r);
   ASSERT_EQ(r.stalls.size(), 1u);
-  EXPECT_EQ(r.stalls[0].intervention, "set_step");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::set_step);
   EXPECT_NEAR(r.step, 0.06, 1e-12);
 }
 

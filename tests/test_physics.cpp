@@ -1,9 +1,11 @@
 // The physics layer: MuJoCo's frames against ours, inverse dynamics against hand-computed
 // gravity torques, minimum-jerk timing, the replay, and the exported MJCF.
+#include "manikin/mjcf_export.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/physics.hpp"
 #include "manikin/plan.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -489,8 +491,8 @@ TEST(PhysicsReplay, SlowPlannedMotionTracksWithoutContact) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = Vec3(0.0, 0.3, 0.4);
-  problem.target = Vec3(0.2, -0.4, 0.2);
-  problem.tolerance = 0.01;
+  problem.goal.target = Vec3(0.2, -0.4, 0.2);
+  problem.goal.tolerance = 0.01;
   SooOptions soo;
   soo.step = 0.05;
   const PlanResult plan = plan_soo(problem, soo, nullptr);

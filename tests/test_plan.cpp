@@ -1,5 +1,5 @@
 // The SOO planner: the paper's rule, the local-minimum detection and the interventions.
-#include "manikin/plan.hpp"
+#include "manikin/advisor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,8 +17,8 @@ PlanProblem problem(const CollisionModel& w, const VecX& start, const Vec3& targ
   PlanProblem p;
   p.world = &w;
   p.start = start;
-  p.target = target;
-  p.tolerance = tol;
+  p.goal.target = target;
+  p.goal.tolerance = tol;
   return p;
 }
 
@@ -61,7 +61,7 @@ TEST(Soo, EachStepIsTheClosestFreeCandidate) {
   KinematicData kin(w.kinematics());
   auto ee_dist = [&](const VecX& q) {
     forward_kinematics(w.kinematics(), kin, q);
-    return (kin.frames[3].p - p.target).norm();
+    return (kin.frames[3].p - p.goal.target).norm();
   };
   for (int i = 0; i + 1 < static_cast<int>(r.path.size()); ++i) {
     const VecX& q = r.path[i];
@@ -178,7 +178,7 @@ TEST(Interventions, FollowPosturesThenContinue) {
   ScriptedAdvisor adv({ScriptedAction{1, over_the_wall()}});
   const auto r = plan_soo(f.p, f.o, &adv);
   ASSERT_GE(r.stalls.size(), 1u);
-  EXPECT_EQ(r.stalls[0].intervention, "follow_postures");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::follow_postures);
   EXPECT_EQ(r.stalls[0].source, "script");
   EXPECT_TRUE(r.stalls[0].applied);
   EXPECT_NE(r.stalls[0].effect.find("followed 2 of 2"), std::string::npos);
@@ -206,11 +206,11 @@ TEST(Interventions, GuidePointsAreVisitedInOrder) {
   ScriptedAdvisor adv({ScriptedAction{1, guide}});
   const auto r = plan_soo(p, o, &adv);
   ASSERT_GE(r.stalls.size(), 1u);
-  EXPECT_EQ(r.stalls[0].intervention, "follow_points");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::follow_points);
   EXPECT_TRUE(r.stalls[0].applied);
   size_t next = 0;
   for (const Vec3& e : r.end_effector)
-    if (next < guide.points.size() && (e - guide.points[next]).norm() <= p.tolerance) ++next;
+    if (next < guide.points.size() && (e - guide.points[next]).norm() <= p.goal.tolerance) ++next;
   EXPECT_EQ(next, guide.points.size());
   EXPECT_EQ(r.status, PlanStatus::reached);
   EXPECT_TRUE(r.collision_free);
@@ -224,7 +224,7 @@ TEST(Interventions, SetStepIsRecorded) {
   ScriptedAdvisor adv({ScriptedAction{1, a}});
   const auto r = plan_soo(f.p, f.o, &adv);
   ASSERT_GE(r.stalls.size(), 1u);
-  EXPECT_EQ(r.stalls[0].intervention, "set_step");
+  EXPECT_EQ(r.stalls[0].intervention, Intervention::Kind::set_step);
   EXPECT_TRUE(r.stalls[0].applied);
   EXPECT_NE(r.stalls[0].effect.find("0.1 -> 0.05"), std::string::npos);
   // Whatever happens next, the run goes on with the new step.

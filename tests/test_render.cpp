@@ -161,7 +161,7 @@ PlanResult make_result(const PlanProblem& problem, const VecX& goal, int n) {
   StallRecord st;
   st.iteration = n / 2;
   st.posture = r.path[n / 2];
-  st.intervention = "set_step";
+  st.intervention = Intervention::Kind::set_step;
   st.source = "script";
   r.stalls.push_back(st);
   finish_result(problem, r);
@@ -184,8 +184,8 @@ TEST(RenderSvg, PlanarScaraOneView) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = Vec3(0.3, 0.4, -0.5);
-  problem.target = Vec3(0.05, 0.4, 0);
-  problem.tolerance = 0.01;
+  problem.goal.target = Vec3(0.05, 0.4, 0);
+  problem.goal.tolerance = 0.01;
   const PlanResult result = make_result(problem, Vec3(1.5, 0.3, 0.2), 30);
   ASSERT_EQ(result.end_effector.size(), result.path.size());
 
@@ -220,7 +220,7 @@ TEST(RenderSvg, SpatialArmThreeViews) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = Vec3(0.0, -0.5, 0.6);
-  problem.target = Vec3(0.2, 0.45, 0.25);
+  problem.goal.target = Vec3(0.2, 0.45, 0.25);
   const PlanResult result = make_result(problem, Vec3(0.9, 0.4, -0.6), 40);
 
   SvgOptions options;
@@ -261,7 +261,7 @@ TEST(RenderSvg, EmptyPathAndNoStallsStillValid) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = VecX::Zero(3);
-  problem.target = Vec3(2.0, -1.0, 0);  // far away: still inside the picture
+  problem.goal.target = Vec3(2.0, -1.0, 0);  // far away: still inside the picture
   PlanResult result;                    // nothing planned
   const std::string svg = render_svg(world, problem, result, {});
   expect_well_formed(svg);
@@ -277,7 +277,7 @@ TEST(RenderSvg, ShortPathDrawsEachPostureOnce) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = VecX::Zero(3);
-  problem.target = Vec3(0.3, 0.3, 0);
+  problem.goal.target = Vec3(0.3, 0.3, 0);
   const PlanResult result = make_result(problem, Vec3(0.5, 0.5, 0.5), 3);
   SvgOptions options;
   options.waypoints = 12;
@@ -291,7 +291,7 @@ TEST(RenderSvg, NonFiniteInputDoesNotLeak) {
   PlanProblem problem;
   problem.world = &world;
   problem.start = VecX::Zero(3);
-  problem.target = Vec3(0.3, 0.3, 0.3);
+  problem.goal.target = Vec3(0.3, 0.3, 0.3);
   PlanResult result;
   result.path = {VecX::Zero(3), Vec3(0.1, NAN, 0.0), Vec3(0.2, 0.1, 0.0)};
   result.end_effector = {Vec3(0.7, 0, 0), Vec3(NAN, 0, 0), Vec3(0.6, 0.1, 0)};

@@ -1,7 +1,8 @@
 // Scenario files: every key, unit conversion, quantity strings, located errors, and
 // robustness against mutated input.
 #include "manikin/result.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,8 @@
 // manikin and the start-posture forms of a scenario.
 #include "manikin/manikin.hpp"
 #include "manikin/result.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -62,44 +63,44 @@ TEST(GoalError, ReachLookAndOrientationMeasures) {
   p.world = &world;
   Frame f;
   f.p = Vec3(0.1, 0.2, 0.3);
-  p.target = Vec3(0.1, 0.2, 0.34);
-  p.tolerance = 0.05;
+  p.goal.target = Vec3(0.1, 0.2, 0.34);
+  p.goal.tolerance = 0.05;
   GoalError e = goal_error(p, f);
   EXPECT_NEAR(e.distance, 0.04, 1e-12);
   EXPECT_EQ(e.angle, 0.0);
   EXPECT_TRUE(e.reached);
 
   // A whole rotation: 30 deg about z away from the target rotation.
-  p.orientation = OrientationKind::rotation;
-  p.target_rotation = Mat3::Identity();
+  p.goal.orientation = OrientationKind::rotation;
+  p.goal.rotation = Mat3::Identity();
   f.R = Eigen::AngleAxisd(30 * deg, Vec3::UnitZ()).toRotationMatrix();
-  p.angle_tolerance = 20 * deg;
-  p.orientation_weight = 0.1;
+  p.goal.angle_tolerance = 20 * deg;
+  p.goal.orientation_weight = 0.1;
   e = goal_error(p, f);
   EXPECT_NEAR(e.angle, 30 * deg, 1e-12);
   EXPECT_NEAR(e.cost, 0.04 + 0.1 * 30 * deg, 1e-12);
   EXPECT_FALSE(e.reached);
-  p.angle_tolerance = 31 * deg;
+  p.goal.angle_tolerance = 31 * deg;
   EXPECT_TRUE(goal_error(p, f).reached);
 
   // One axis: the frame's x axis (turned 30 deg about z) against the world y direction.
-  p.orientation = OrientationKind::axis;
-  p.axis = Vec3::UnitX();
-  p.direction = Vec3::UnitY();
+  p.goal.orientation = OrientationKind::axis;
+  p.goal.axis = Vec3::UnitX();
+  p.goal.direction = Vec3::UnitY();
   EXPECT_NEAR(goal_error(p, f).angle, 60 * deg, 1e-12);
 
   // Look: gaze along +x from the origin at a point 1 m ahead and 0.1 m up.
   PlanProblem look;
   look.world = &world;
-  look.goal = GoalKind::look;
-  look.target = Vec3(1.0, 0.0, 0.1);
-  look.angle_tolerance = 5 * deg;
+  look.goal.kind = GoalKind::look;
+  look.goal.target = Vec3(1.0, 0.0, 0.1);
+  look.goal.angle_tolerance = 5 * deg;
   Frame eyes;
   e = goal_error(look, eyes);
   EXPECT_NEAR(e.angle, std::atan2(0.1, 1.0), 1e-12);
   EXPECT_NEAR(e.distance, 0.1, 1e-12);
   EXPECT_FALSE(e.reached);  // 5.7 deg > 5 deg
-  look.target = Vec3(-1.0, 0.0, 0.0);  // behind: the distance is to the eyes
+  look.goal.target = Vec3(-1.0, 0.0, 0.0);  // behind: the distance is to the eyes
   e = goal_error(look, eyes);
   EXPECT_NEAR(e.angle, pi, 1e-12);
   EXPECT_NEAR(e.distance, 1.0, 1e-12);
@@ -210,29 +211,29 @@ TEST(TaskScenarios, ParseTargetsAndTasks) {
   const Task& a = s.tasks[0];
   EXPECT_EQ(a.kind, Task::Kind::reach);
   EXPECT_EQ(a.name, "reach mouse");
-  EXPECT_EQ(a.frame, m.frame_index("r_hand"));
-  EXPECT_TRUE(a.target.isApprox(Vec3(0.42, -0.22, 0.76)));
-  EXPECT_DOUBLE_EQ(a.tolerance, 0.01);
-  EXPECT_EQ(a.orientation, OrientationKind::axis);
-  EXPECT_TRUE(a.axis.isApprox(Vec3::UnitY()));
-  EXPECT_TRUE(a.direction.isApprox(Vec3(0, 0, -1)));
-  EXPECT_NEAR(a.angle_tolerance, 20 * deg, 1e-12);
+  EXPECT_EQ(a.goal.frame, m.frame_index("r_hand"));
+  EXPECT_TRUE(a.goal.target.isApprox(Vec3(0.42, -0.22, 0.76)));
+  EXPECT_DOUBLE_EQ(a.goal.tolerance, 0.01);
+  EXPECT_EQ(a.goal.orientation, OrientationKind::axis);
+  EXPECT_TRUE(a.goal.axis.isApprox(Vec3::UnitY()));
+  EXPECT_TRUE(a.goal.direction.isApprox(Vec3(0, 0, -1)));
+  EXPECT_NEAR(a.goal.angle_tolerance, 20 * deg, 1e-12);
   const Task& b = s.tasks[1];
   EXPECT_EQ(b.kind, Task::Kind::look);
-  EXPECT_EQ(b.frame, m.frame_index("eyes"));
-  EXPECT_NEAR(b.angle_tolerance, 5 * deg, 1e-12);  // default
+  EXPECT_EQ(b.goal.frame, m.frame_index("eyes"));
+  EXPECT_NEAR(b.goal.angle_tolerance, 5 * deg, 1e-12);  // default
   ASSERT_EQ(b.active_dofs.size(), 3u);            // the neck by default
   EXPECT_EQ(m.joint(m.frame_of_dof(b.active_dofs[0])).name, "neck_flexion");
   const Task& c = s.tasks[2];
   EXPECT_EQ(c.name, "left reach");
-  EXPECT_EQ(c.frame, m.frame_index("l_hand"));
+  EXPECT_EQ(c.goal.frame, m.frame_index("l_hand"));
   EXPECT_DOUBLE_EQ(c.duration, 1.5);
   EXPECT_DOUBLE_EQ(c.load, 5.0);
   const Task& d = s.tasks[3];
   EXPECT_EQ(d.kind, Task::Kind::hold);
   EXPECT_DOUBLE_EQ(d.duration, 120.0);
   EXPECT_NEAR(d.load, 2 * 9.80665, 1e-12);
-  EXPECT_TRUE(s.target.isApprox(a.target));  // the first reach
+  EXPECT_TRUE(s.target.isApprox(a.goal.target));  // the first reach
 
   // A named target with a rotation gives the reach its orientation.
   const Scenario r = parse_scenario(
@@ -240,8 +241,8 @@ TEST(TaskScenarios, ParseTargetsAndTasks) {
       "targets: {handle: {position: [40, -30, 100], rotation: [0, -90, 0]}}\n"
       "tasks: [{reach: handle}]\n",
       "r.yaml");
-  EXPECT_EQ(r.tasks[0].orientation, OrientationKind::rotation);
-  EXPECT_NEAR(r.tasks[0].angle_tolerance, 15 * deg, 1e-12);
+  EXPECT_EQ(r.tasks[0].goal.orientation, OrientationKind::rotation);
+  EXPECT_NEAR(r.tasks[0].goal.angle_tolerance, 15 * deg, 1e-12);
 }
 
 TEST(TaskScenarios, LocatedErrors) {

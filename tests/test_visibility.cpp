@@ -10,6 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <latch>
+#include <memory>
+#include <string>
 #include <thread>
 
 using namespace manikin;
@@ -82,7 +85,7 @@ TEST(Visibility, PlateStraightAheadIsFullyVisible) {
   EXPECT_DOUBLE_EQ(r.occluded_body_percent, 0.0);
   EXPECT_DOUBLE_EQ(r.back_face_percent, 0.0);
   EXPECT_DOUBLE_EQ(r.outside_fov_percent, 0.0);
-  EXPECT_NEAR(r.centroid_angle_deg, 0.0, 1e-6);
+  EXPECT_NEAR(r.centroid_angle, 0.0, 1e-6 * deg);
   EXPECT_NEAR(r.centroid_distance, 1.0, 1e-9);
   EXPECT_EQ(model.triangle_count(), 2);
   EXPECT_EQ(data.rays, 500);
@@ -187,14 +190,14 @@ TEST(Visibility, TwentyDegreesOffGazeIsAcceptableNotOptimal) {
   EXPECT_DOUBLE_EQ(r.optimal_percent, 0.0);
   EXPECT_DOUBLE_EQ(r.acceptable_percent, 100.0);
   EXPECT_DOUBLE_EQ(r.outside_fov_percent, 0.0);
-  EXPECT_NEAR(r.centroid_angle_deg, 20.0, 1e-6);
+  EXPECT_NEAR(r.centroid_angle, 20 * deg, 1e-6 * deg);
   // the cones are configurable
   VisibilityOptions wide;
-  wide.optimal_deg = 25;
+  wide.optimal_cone = 25 * deg;
   EXPECT_DOUBLE_EQ(visibility(model, data, s.q0, "plate", wide).optimal_percent, 100.0);
   VisibilityOptions narrow;
-  narrow.optimal_deg = 5;
-  narrow.acceptable_deg = 10;
+  narrow.optimal_cone = 5 * deg;
+  narrow.acceptable_cone = 10 * deg;
   const VisibilityResult n = visibility(model, data, s.q0, "plate", narrow);
   EXPECT_DOUBLE_EQ(n.acceptable_percent, 0.0);
   EXPECT_DOUBLE_EQ(n.outside_fov_percent, 100.0);
@@ -264,12 +267,12 @@ TEST(Visibility, TurningTheNeckBringsTheTargetIntoView) {
   VisibilityModel model(s.robot, scene);
   VisibilityData data(model);
   const VisibilityResult before = visibility(model, data, s.q0, "target");
-  EXPECT_GT(before.centroid_angle_deg, 30.0);
+  EXPECT_GT(before.centroid_angle, 30 * deg);
   EXPECT_DOUBLE_EQ(before.acceptable_percent, 0.0);
   EXPECT_DOUBLE_EQ(before.outside_fov_percent, 100.0);
   const VisibilityResult after = visibility(model, data, q1, "target");
   EXPECT_DOUBLE_EQ(after.optimal_percent, 100.0);
-  EXPECT_NEAR(after.centroid_angle_deg, 0.0, 1e-6);
+  EXPECT_NEAR(after.centroid_angle, 0.0, 1e-6 * deg);
 
   // Per frame along the turn: the share never falls, from 0 to 100 %.
   std::vector<VecX> path;
@@ -282,7 +285,7 @@ TEST(Visibility, TurningTheNeckBringsTheTargetIntoView) {
   EXPECT_DOUBLE_EQ(profile.back().optimal_percent, 100.0);
   for (size_t k = 1; k < profile.size(); ++k) {
     EXPECT_GE(profile[k].acceptable_percent, profile[k - 1].acceptable_percent) << k;
-    EXPECT_LT(profile[k].centroid_angle_deg, profile[k - 1].centroid_angle_deg) << k;
+    EXPECT_LT(profile[k].centroid_angle, profile[k - 1].centroid_angle) << k;
   }
   // the path starts where the last call was (q1 != path[0]): 11 postures, 11 commits; asking
   // again at the last posture commits nothing
@@ -333,7 +336,7 @@ TEST(Visibility, EmptySceneStillHasTheBody) {
   const VisibilityResult r = visibility(model, data, s.q0, t, o);
   EXPECT_EQ(r.sample_class[0], SampleOcclusion::clear);
   EXPECT_EQ(r.sample_class[1], SampleOcclusion::body);
-  EXPECT_NEAR(r.sample_angle_deg[1], 90.0, 1e-9);
+  EXPECT_NEAR(r.sample_angle[1], pi / 2, 1e-9 * deg);
 }
 
 TEST(Visibility, ThreadsShareTheModel) {
@@ -366,6 +369,191 @@ TEST(Visibility, ThreadsShareTheModel) {
   double most_hidden = 0;
   for (const VisibilityResult& r : expected) most_hidden = std::max(most_hidden, r.occluded_scene_percent);
   EXPECT_GT(most_hidden, 10.0);
+}
+
+namespace {
+
+Robot member_at_origin(const std::string& description) {
+  Robot r = make_manikin(member_from_description(description));
+  place_manikin(r, Vec3::Zero(), 0.0, false);
+  return r;
+}
+
+// A scene with every kind of occluder: a wall (a box), a ball (an exact sphere), a plate (a
+// mesh) to look at, in front of a standing P50 woman's eyes.
+Scene occluding_scene() {
+  const Stand s;
+  Scene scene;
+  scene.obstacles.push_back(make_box("wall", s.eye + Vec3(0.6, 0.2, 0), Vec3(0.05, 0.4, 1.0)));
+  scene.obstacles.push_back(make_sphere("ball", s.eye + Vec3(0.7, -0.25, -0.05), 0.08));
+  scene.obstacles.push_back(plate("plate", s.eye + 1.2 * s.gaze, -s.gaze, 0.2));
+  return scene;
+}
+
+// A turn of the head with the right forearm raised in front of the face at mid-turn: the
+// scene, the ball and the body each hide part of the plate somewhere along it.
+std::vector<VecX> turn_and_raise(const Robot& r) {
+  std::vector<VecX> path;
+  for (int k = 0; k <= 20; ++k)
+    path.push_back(posture(r, {{"neck_rotation", (k - 10) * 3 * deg},
+                               {"r_shoulder_flexion", (k >= 8 && k <= 12 ? 70 : 0) * deg},
+                               {"r_elbow_flexion", (k >= 8 && k <= 12 ? 80 : 0) * deg}}));
+  return path;
+}
+
+// 25 points 1 m from the eyes, within about 1 deg of the middle of the right forearm raised as
+// in turn_and_raise (no obstacle of the scene: a hit on any obstacle is the scene's).
+VisibilityTarget behind_the_forearm(const Robot& r) {
+  const VecX q = posture(r, {{"r_shoulder_flexion", 70 * deg}, {"r_elbow_flexion", 80 * deg}});
+  const Vec3 eye = frame_at(r, q, "eyes").p;
+  const Vec3 mid = 0.5 * (frame_at(r, q, "r_elbow").p + frame_at(r, q, "r_wrist").p);
+  const Vec3 dir = (mid - eye).normalized(), u = dir.unitOrthogonal(), v = dir.cross(u);
+  std::vector<Vec3> points;
+  for (int a = -2; a <= 2; ++a)
+    for (int b = -2; b <= 2; ++b) points.push_back(eye + (dir + 0.01 * (a * u + b * v)).normalized());
+  return target_from_points(points, {}, -1, "behind the forearm");
+}
+
+// Every number and every sample's class and angle, bit for bit.
+void expect_same(const VisibilityResult& a, const VisibilityResult& b, const std::string& where) {
+  EXPECT_EQ(a.samples, b.samples) << where;
+  EXPECT_EQ(a.optimal_percent, b.optimal_percent) << where;
+  EXPECT_EQ(a.acceptable_percent, b.acceptable_percent) << where;
+  EXPECT_EQ(a.clear_percent, b.clear_percent) << where;
+  EXPECT_EQ(a.occluded_scene_percent, b.occluded_scene_percent) << where;
+  EXPECT_EQ(a.occluded_body_percent, b.occluded_body_percent) << where;
+  EXPECT_EQ(a.back_face_percent, b.back_face_percent) << where;
+  EXPECT_EQ(a.outside_fov_percent, b.outside_fov_percent) << where;
+  EXPECT_EQ(a.centroid_angle, b.centroid_angle) << where;
+  EXPECT_EQ(a.centroid_distance, b.centroid_distance) << where;
+  EXPECT_EQ(a.eye, b.eye) << where;
+  EXPECT_EQ(a.gaze, b.gaze) << where;
+  EXPECT_EQ(a.sample_class, b.sample_class) << where;
+  EXPECT_EQ(a.sample_angle, b.sample_angle) << where;
+}
+
+VisibilityOptions per_sample_options() {
+  VisibilityOptions o;
+  o.per_sample = true;
+  return o;
+}
+
+}  // namespace
+
+TEST(Visibility, MembersOnASharedSceneSeeWhatTheySeeAlone) {
+  const Scene scene = occluding_scene();
+  const std::shared_ptr<const VisibilityScene> shared = make_visibility_scene(scene);
+  EXPECT_EQ(shared->triangle_count(), 12 + 2);  // the wall and the plate; the ball is exact
+  const VisibilityOptions o = per_sample_options();
+  double hidden_by_scene = 0, hidden_by_body = 0;
+  for (const char* who : {"female P5", "male P95"}) {
+    const Robot robot = member_at_origin(who);
+    const VisibilityModel on_shared(robot, shared);
+    const VisibilityModel alone(robot, scene);
+    EXPECT_EQ(on_shared.visibility_scene(), shared);
+    EXPECT_NE(alone.visibility_scene(), shared);
+    EXPECT_EQ(on_shared.triangle_count(), alone.triangle_count());
+    EXPECT_EQ(on_shared.obstacle_index("ball"), 1);
+    const VisibilityTarget plate_shared = target_from_obstacle(on_shared, "plate", 400, 2);
+    const VisibilityTarget plate_alone = target_from_obstacle(alone, "plate", 400, 2);
+    ASSERT_EQ(plate_shared.points, plate_alone.points);
+    const VisibilityTarget forearm = behind_the_forearm(robot);
+    VisibilityData d_shared(on_shared), d_alone(alone);
+    const std::vector<VecX> path = turn_and_raise(robot);
+    for (size_t k = 0; k < path.size(); ++k) {
+      const std::string where = std::string(who) + ", frame " + std::to_string(k);
+      const VisibilityResult a = visibility(on_shared, d_shared, path[k], plate_shared, o);
+      expect_same(a, visibility(alone, d_alone, path[k], plate_alone, o), where + ", plate");
+      const VisibilityResult b = visibility(on_shared, d_shared, path[k], forearm, o);
+      expect_same(b, visibility(alone, d_alone, path[k], forearm, o), where + ", behind the forearm");
+      hidden_by_scene = std::max(hidden_by_scene, a.occluded_scene_percent);
+      hidden_by_body = std::max(hidden_by_body, b.occluded_body_percent);
+    }
+  }
+  // the comparison covers occlusion by the scene and by the body
+  EXPECT_GT(hidden_by_scene, 10.0);
+  EXPECT_DOUBLE_EQ(hidden_by_body, 100.0);
+}
+
+TEST(ThreadsVisibility, FourThreadsOnOneSharedModelMatchSerial) {
+  const Stand s;
+  const VisibilityModel model(s.robot, make_visibility_scene(occluding_scene()));
+  const std::vector<VisibilityTarget> targets = {target_from_obstacle(model, "plate", 300, 4), behind_the_forearm(s.robot)};
+  const std::vector<VecX> path = turn_and_raise(s.robot);
+  const VisibilityOptions o = per_sample_options();
+  // serial: per frame, the plate then the points behind the forearm
+  std::vector<VisibilityResult> expected;
+  VisibilityData serial_data(model);
+  for (const VecX& q : path)
+    for (const VisibilityTarget& t : targets) expected.push_back(visibility(model, serial_data, q, t, o));
+
+  constexpr int kThreads = 4;
+  std::vector<std::vector<VisibilityResult>> got(kThreads);
+  std::vector<long long> commits(kThreads);
+  std::latch start(kThreads);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kThreads; ++i)
+    threads.emplace_back([&, i] {
+      start.arrive_and_wait();      // the workspaces are built at the same time...
+      VisibilityData data(model);   // ...one per thread, on the one model
+      // each thread walks the path from another frame on, so the threads are at different
+      // postures at any time
+      std::vector<VisibilityResult> out(expected.size());
+      for (int rep = 0; rep < 3; ++rep)
+        for (size_t j = 0; j < path.size(); ++j) {
+          const size_t k = (j + static_cast<size_t>(5 * i)) % path.size();
+          for (size_t m = 0; m < targets.size(); ++m) out[2 * k + m] = visibility(model, data, path[k], targets[m], o);
+        }
+      got[static_cast<size_t>(i)] = std::move(out);
+      commits[static_cast<size_t>(i)] = data.commits;
+    });
+  for (std::thread& th : threads) th.join();
+  for (int i = 0; i < kThreads; ++i) {
+    for (size_t k = 0; k < expected.size(); ++k)
+      expect_same(got[static_cast<size_t>(i)][k], expected[k], "thread " + std::to_string(i) + ", result " + std::to_string(k));
+    // one commit per posture: the second target at a posture reuses it
+    EXPECT_EQ(commits[static_cast<size_t>(i)], static_cast<long long>(3 * path.size())) << i;
+  }
+  // the threads saw the scene and the body occlude
+  double scene_hidden = 0, body_hidden = 0;
+  for (const VisibilityResult& r : expected) {
+    scene_hidden = std::max(scene_hidden, r.occluded_scene_percent);
+    body_hidden = std::max(body_hidden, r.occluded_body_percent);
+  }
+  EXPECT_GT(scene_hidden, 10.0);
+  EXPECT_DOUBLE_EQ(body_hidden, 100.0);
+}
+
+TEST(ThreadsVisibility, FourThreadsBuildMembersOnOneSharedScene) {
+  // Every thread makes its own member's model and workspace on the one shared scene, at the
+  // same time; each answer is the one that member gets alone.
+  const Scene scene = occluding_scene();
+  const std::shared_ptr<const VisibilityScene> shared = make_visibility_scene(scene);
+  const std::vector<std::string> members = {"female P5", "female P50", "male P50", "male P95"};
+  const VisibilityOptions o = per_sample_options();
+  std::vector<std::vector<VisibilityResult>> expected, got(members.size());
+  for (const std::string& who : members) {
+    const Robot robot = member_at_origin(who);
+    const VisibilityModel alone(robot, scene);
+    VisibilityData d(alone);
+    expected.push_back(visibility_profile(alone, d, turn_and_raise(robot), target_from_obstacle(alone, "plate", 300, 4), o));
+  }
+  std::latch start(static_cast<std::ptrdiff_t>(members.size()));
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < members.size(); ++i)
+    threads.emplace_back([&, i] {
+      const Robot robot = member_at_origin(members[i]);
+      start.arrive_and_wait();
+      const VisibilityModel model(robot, shared);
+      VisibilityData data(model);
+      got[i] = visibility_profile(model, data, turn_and_raise(robot), target_from_obstacle(model, "plate", 300, 4), o);
+    });
+  for (std::thread& th : threads) th.join();
+  for (size_t i = 0; i < members.size(); ++i) {
+    ASSERT_EQ(got[i].size(), expected[i].size());
+    for (size_t k = 0; k < got[i].size(); ++k) expect_same(got[i][k], expected[i][k], members[i] + ", frame " + std::to_string(k));
+  }
+  EXPECT_EQ(shared.use_count(), 1);  // the models are gone; nothing else kept the scene
 }
 
 TEST(VisibilitySamples, AreaWeightedOverTriangles) {
@@ -440,8 +628,11 @@ TEST(VisibilityErrors, BadInputsAreReported) {
   no_eyes.eyes_frame = "third_eye";
   EXPECT_THROW(visibility(model, data, s.q0, "plate", no_eyes), InputError);
   VisibilityOptions cones;
-  cones.optimal_deg = 40;
+  cones.optimal_cone = 40 * deg;  // wider than the acceptable cone (30 deg)
   EXPECT_THROW(visibility(model, data, s.q0, "plate", cones), std::invalid_argument);
+  VisibilityOptions beyond;
+  beyond.acceptable_cone = 181 * deg;
+  EXPECT_THROW(visibility(model, data, s.q0, "plate", beyond), std::invalid_argument);
   EXPECT_THROW(visibility(model, data, VecX::Zero(3), "plate"), std::invalid_argument);
   EXPECT_THROW(sample_surface(scene.obstacles[0], 0, 1), std::invalid_argument);
   EXPECT_THROW(target_from_points({Vec3::Zero()}, {Vec3::UnitX(), Vec3::UnitY()}), std::invalid_argument);

@@ -14,7 +14,9 @@
 #include "manikin/physics.hpp"
 #include "manikin/render.hpp"
 #include "manikin/result.hpp"
-#include "manikin/scenario.hpp"
+#include "manikin/mjcf_export.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -136,7 +138,7 @@ int run_plan(const PlanArgs& a) {
         }
         std::cout << to_string(o.status);
         if (o.kind == "reach") std::cout << ", " << num(o.final_distance / length_factor(s)) << " " << s.length_unit << " from the target";
-        if (o.kind == "look" || s.tasks[i].orientation != OrientationKind::none)
+        if (o.kind == "look" || s.tasks[i].goal.orientation != OrientationKind::none)
           std::cout << ", " << num(o.final_angle * 180.0 / pi) << " deg off";
         if (o.kind == "hold") std::cout << ", " << num(o.load) << " N for " << num(o.duration) << " s";
         else std::cout << ", " << o.iterations << " iterations, " << o.stalls << (o.stalls == 1 ? " stall" : " stalls");

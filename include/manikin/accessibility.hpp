@@ -18,10 +18,13 @@
 
 #include "manikin/scenario.hpp"
 
+#include <memory>
+
 #include <string>
 #include <vector>
 
 namespace manikin {
+
 
 struct AccessibilityOptions {
   std::vector<double> step_factors = {1.0, 0.5, 0.75, 1.5};
@@ -33,6 +36,7 @@ struct AccessibilityOptions {
   // takes); empty: none. Each is planned with the scenario's planner, then with soo-auto if
   // that did not reach (the most capable automatic help).
   std::vector<std::string> members;
+  int threads = 0;                   // strategies and members in parallel: at most this many (0: all cores)
 };
 
 struct AccessSolution {
@@ -63,8 +67,11 @@ struct AccessibilityResult {
 
 // Accessibility of task `task` of the scenario from posture `start` (empty: the scenario's
 // start). Hold tasks are always accessible with N = 1.
+// The strategies run in parallel in one collision world on `scene` (the scenario's scene
+// geometry, shared; null: built here); the result is the serial one.
 AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task, const VecX& start,
-                                           const AccessibilityOptions& options = {});
+                                           const AccessibilityOptions& options = {},
+                                           std::shared_ptr<const SceneGeometry> scene = nullptr);
 
 // The default population of the share: women and men at P5, P50 and P95 of stature.
 std::vector<std::string> default_population();

@@ -1,7 +1,10 @@
 // The collision world: the robot's links against the scene (and against each other), on FCL.
 //
-// CollisionModel is immutable (scene BVHs built once and shared by every query and thread);
-// CollisionData is a thread's workspace (its kinematic frames and FCL link objects).
+// SceneGeometry is the scene's FCL geometry (obstacle shapes, BVHs, bounding boxes), built once
+// and shared, read-only, by any number of CollisionModels; CollisionModel is one robot in that
+// scene, immutable; CollisionData is a thread's workspace (its kinematic frames and the placed
+// link shapes). Nothing a query does writes to a SceneGeometry or a CollisionModel, so any
+// number of threads may query one model, each with a CollisionData of its own.
 // FCL stays behind this header so that the rest of the code compiles without it.
 #pragma once
 
@@ -19,16 +22,43 @@ struct CollisionOptions {
   double resolution = 0.002;
 };
 
+// The FCL geometry of a scene (obstacle shapes, BVHs, bounding boxes, the distance BVHs of
+// convex prisms), built once and shared, read-only, by every CollisionModel made on it (every
+// member of a population, every strategy, every thread).
+class SceneGeometry {
+ public:
+  explicit SceneGeometry(Scene scene);
+  ~SceneGeometry();
+  SceneGeometry(const SceneGeometry&) = delete;
+  SceneGeometry& operator=(const SceneGeometry&) = delete;
+
+  const Scene& scene() const { return scene_; }
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  Scene scene_;
+  std::unique_ptr<Impl> impl_;
+};
+
+std::shared_ptr<const SceneGeometry> make_scene_geometry(Scene scene);
+
 class CollisionModel {
  public:
+  // Builds the scene's geometry for this model alone.
   CollisionModel(Robot robot, Scene scene, CollisionOptions options = {});
+  // On a shared scene geometry (not null): every answer is the one the constructor above gives
+  // for the same scene.
+  CollisionModel(Robot robot, std::shared_ptr<const SceneGeometry> scene, CollisionOptions options = {});
   ~CollisionModel();
   CollisionModel(const CollisionModel&) = delete;
   CollisionModel& operator=(const CollisionModel&) = delete;
 
   const Robot& robot() const { return robot_; }
   const KinematicModel& kinematics() const { return robot_.model; }
-  const Scene& scene() const { return scene_; }
+  const Scene& scene() const { return scene_->scene(); }
+  const std::shared_ptr<const SceneGeometry>& scene_geometry() const { return scene_; }
   const CollisionOptions& options() const { return options_; }
   // Per degree of freedom: an upper bound on how far any point of the robot moves per unit of
   // that joint's motion (m/rad for revolute, 1 for prismatic).
@@ -39,7 +69,7 @@ class CollisionModel {
 
  private:
   Robot robot_;
-  Scene scene_;
+  std::shared_ptr<const SceneGeometry> scene_;
   CollisionOptions options_;
   VecX sweep_radius_;
   std::unique_ptr<Impl> impl_;

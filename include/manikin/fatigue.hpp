@@ -35,11 +35,16 @@
 // ET = b0 f^b1 (s) per joint group; Ma's k per group is the least-squares fit of ln MET to
 // ln ET over 15-80 % MVC (closed form, calibrate_ma_k). docs/validation.md states the error.
 //
-// MVC per joint action (default_mvc): published strength regressions and means, scaled to
-// the member by sex, stature and body mass (see default_mvc). Time in s, torque in N m.
+// MVC per joint action (default_mvc, strength.hpp): published strength regressions and means,
+// scaled to the member by sex, stature and body mass. Time in s, torque in N m.
+//
+// The code, one concept a file: src/ergo/fatigue_models.cpp (the models, simulate_fatigue),
+// src/ergo/fatigue_calibration.cpp (joint groups, Frey-Law & Avin curves, the calibration and
+// the channels' defaults), src/ergo/strength.cpp (MVC), src/ergo/fatigue_hold.cpp (a constant
+// hold and its JSON / text output).
 #pragma once
 
-#include "manikin/anthropometry.hpp"
+#include "manikin/strength.hpp"
 
 #include <functional>
 #include <limits>
@@ -153,55 +158,11 @@ void three_compartment_derivative(const ThreeCompartmentState& s, double target,
 void three_compartment_step(ThreeCompartmentState& s, double target, bool rest,
                             const ThreeCompartmentParams& p, double dt);
 
-// ---- joint actions and their strength ---------------------------------------------------
+// ---- joint actions (strength.hpp) and their endurance groups ----------------------------
 
-// A joint and the direction of the moment its muscles produce.
-enum class JointAction {
-  shoulder_flexion, shoulder_extension, shoulder_abduction, shoulder_adduction,
-  elbow_flexion, elbow_extension, wrist_flexion, wrist_extension,
-  neck_flexion, neck_extension, trunk_flexion, trunk_extension,
-  hip_flexion, hip_extension, knee_flexion, knee_extension,
-  ankle_plantarflexion, ankle_dorsiflexion,
-  count
-};
-inline constexpr int kJointActionCount = static_cast<int>(JointAction::count);
-const char* joint_action_name(JointAction action);  // "shoulder_flexion", ...
-// The name above; throws InputError otherwise.
-JointAction joint_action_from_string(const std::string& name);
 // The endurance group a joint action is calibrated on: shoulder, elbow, trunk, knee, ankle as
 // named; wrist -> grip (the closest group); neck and hip -> all (no group of their own).
 JointGroup joint_group_of(JointAction action);
-
-struct StrengthOptions {
-  double age = 30.0;           // years (Harbo et al.'s regressions take age; a Member has none)
-  // Exponent of the body-size factor for sources without a regression:
-  // MVC = MVC_source * ((mass * stature) / (mass_ref * stature_ref))^size_exponent, the
-  // reference being the ANSUR II median member of the same sex. 0 switches scaling off.
-  double size_exponent = 1.0;
-};
-struct MvcValue {
-  double torque = 0;           // N m; 0 when no default exists (give it in the parameters)
-  std::string source;          // citation and how the value was obtained
-  bool isometric = false;      // false: a concentric isokinetic peak torque (lower than the
-                               // isometric MVC, so a conservative default)
-  bool scaled_by_regression = false;  // true: the source's own regression on age, stature, mass
-};
-// Default MVC of a joint action for a member (needs sex, stature and weight; throws InputError
-// otherwise, or if a regression gives no positive torque for this member):
-//  - Harbo, Brincks, Andersen 2012 (Eur J Appl Physiol 112:267-275), sex-specific linear
-//    regressions MVC = I + A age + H stature(m) + W mass(kg), coefficients as transcribed in
-//    a public implementation of the paper's equations (not checked against the paper's
-//    tables here): isometric elbow flexion, shoulder abduction, wrist flexion, hip flexion,
-//    knee extension, ankle dorsiflexion (their "ankle extension"); isokinetic elbow
-//    extension, shoulder adduction, wrist extension, hip extension, knee flexion, ankle
-//    plantarflexion (their "ankle flexion").
-//  - shoulder flexion: static torque at 45 deg flexion, men 68.6 N m, women half of it
-//    ("Dynamic shoulder flexion strength for use in occupational risk analysis and clinical
-//    assessment", abstract: 26 men, 25 women, KIN-COM), size-scaled.
-//  - neck flexion / extension: men 24 / 36.4 N m, women 16.6 / 26.5 N m (Arch Phys Med
-//    Rehabil 2007, 88:1441-1445, PMID 17964885, Biodex, 20-59 years), size-scaled.
-//  - shoulder extension, trunk flexion, trunk extension: no default (torque 0).
-MvcValue default_mvc(JointAction action, const Member& member, const StrengthOptions& options = {});
 
 // ---- channels, histories, simulation ----------------------------------------------------
 

@@ -50,6 +50,10 @@ class KinematicModel {
   int dof_of_frame(int frame) const { return frame_dof_[frame]; }   // -1 for fixed frames
   int frame_of_dof(int dof) const { return dof_frame_[dof]; }
   int frame_index(const std::string& name) const;                   // -1 when absent
+  // The degree of freedom of the joint called `name` (0-based), -1 when there is none (no
+  // such frame, or a fixed one); and every DOF's joint name, in DOF order.
+  int dof_index(const std::string& name) const;
+  std::vector<std::string> dof_names() const;
   const VecX& lower_limits() const { return lower_; }
   const VecX& upper_limits() const { return upper_; }
   bool within_limits(const VecX& q) const;

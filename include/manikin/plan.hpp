@@ -7,7 +7,11 @@
 #pragma once
 
 #include "manikin/collision.hpp"
+#include "manikin/goal.hpp"
+#include "manikin/path.hpp"
+#include "manikin/stop.hpp"
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,39 +19,15 @@
 
 namespace manikin {
 
-// What the end-effector frame must achieve.
-//   reach: its origin within `tolerance` of `target`; optionally also an orientation within
-//          `angle_tolerance` (a whole rotation, or one axis of the frame along a direction).
-//   look:  its +x axis (the gaze of the manikin's "eyes" frame) within `angle_tolerance` of
-//          the direction to `target`; the frame's position is free.
-enum class GoalKind { reach, look };
-enum class OrientationKind { none, rotation, axis };
-
+// The planning question: a collision world, a start posture and a goal.
 struct PlanProblem {
   const CollisionModel* world = nullptr;  // robot + scene + continuous-motion resolution
   VecX start;
-  Vec3 target = Vec3::Zero();
-  double tolerance = 0.005;               // m, end effector to target (reach)
-  int end_effector = -1;                  // frame; -1: the model's end effector
-
-  GoalKind goal = GoalKind::reach;
-  OrientationKind orientation = OrientationKind::none;  // reach only
-  Mat3 target_rotation = Mat3::Identity();  // orientation == rotation: the frame's rotation
-  Vec3 axis = Vec3::UnitZ();                // orientation == axis: this axis of the frame...
-  Vec3 direction = Vec3::UnitZ();           // ...along this world direction (unit)
-  double angle_tolerance = 0.1745;          // rad (10 deg): orientation (reach), gaze (look)
-  // SOO's objective for a reach with orientation: distance + weight * angle (m per rad).
-  double orientation_weight = 0.1;
-};
-
-// How far the end-effector frame is from the goal.
-struct GoalError {
-  double distance = 0.0;  // m: reach, origin to target; look, the target's distance from the gaze ray
-  double angle = 0.0;     // rad: orientation (0 when the reach has none), or gaze to target
-  double cost = 0.0;      // SOO's objective: reach distance (+ weight * angle), look angle
-  bool reached = false;
+  Goal goal;
 };
 GoalError goal_error(const PlanProblem& problem, const Frame& end_effector);
+// The frame the problem's goal moves (goal_frame of the world's model).
+int goal_frame(const PlanProblem& problem);
 // The end-effector frame of a posture (forward kinematics into `kin`).
 const Frame& end_effector_frame(const PlanProblem& problem, KinematicData& kin, const VecX& q);
 
@@ -61,9 +41,9 @@ struct SooOptions {
   std::vector<int> active_dofs;
 };
 
-// What the planner asks an advisor to do when it stalls.
+// What an advisor (or a person) does about a stall.
 struct Intervention {
-  enum class Kind { none, set_step, set_posture, follow_postures, follow_points };
+  enum class Kind { none, set_step, set_posture, follow_postures, follow_points, abandon_guide };
   Kind kind = Kind::none;
   double step = 0.0;                  // set_step
   VecX posture;                       // set_posture
@@ -72,13 +52,17 @@ struct Intervention {
   std::string source;                 // who advised ("script", "step-schedule", "rrtconnect", ...)
   std::string note;                   // free text for the result
 };
+std::string to_string(Intervention::Kind k);  // "none", "set_step", ... as in result.json
 
-enum class StallKind { repeated_posture, no_valid_candidate };
+// Why the planner stopped to ask: the paper's local minimum (a posture came back), no
+// candidate whose motion is free, or (requested) someone intervened while it was running.
+enum class StallKind { repeated_posture, no_valid_candidate, requested };
 
 // What the advisor is told about a stall.
 struct StallContext {
   const PlanProblem* problem = nullptr;
   const SooOptions* options = nullptr;
+  const StopCondition* stop = nullptr;  // the run's stop condition (an advisor that plans honours it)
   int stall_index = 0;         // 1 for the first stall of the run
   int iteration = 0;
   StallKind kind = StallKind::repeated_posture;
@@ -88,8 +72,9 @@ struct StallContext {
   int repeat_of = -1;          // iteration at which the repeated posture first appeared
 };
 
-// Anything that can help on a stall: a script, an automatic rule, an escape planner, and
-// later a person in the studio or a motion-capture stream.
+// Anything that can help on a stall: a script, an automatic rule, an escape planner, a person
+// in the studio, a motion-capture stream. A blocking advisor answers inside advise(); one that
+// answers later (a person) drives a SooPlanner instead (see SooPlanner::apply).
 class Advisor {
  public:
   virtual ~Advisor() = default;
@@ -98,6 +83,8 @@ class Advisor {
   virtual Intervention advise(const StallContext& stall) = 0;
 };
 
+// One stall and what was done about it: the stall's context and one intervention (a stall
+// answered with several interventions at once has one record per intervention, in order).
 struct StallRecord {
   int iteration = 0;
   StallKind kind = StallKind::repeated_posture;
@@ -105,13 +92,16 @@ struct StallRecord {
   double distance = 0.0;
   int repeat_of = -1;
   double step = 0.0;             // step in force when it stalled
-  std::string intervention;      // "none", "set_step", ...
-  std::string source;            // which advisor
-  std::string effect;            // what it changed, in words
+  Intervention::Kind intervention = Intervention::Kind::none;
+  std::string source;            // which advisor ("planner" for an abandoned guide)
+  std::string effect;            // what it changed, in words ("rejected: ..." says why not)
   bool applied = false;          // false when the advice was rejected (collides, out of limits)
+  int stall = 0;                 // which stall of the run it answers (1-based)
 };
+// The record of a stall from its context, before anything is done about it.
+StallRecord stall_record(const StallContext& stall);
 
-enum class PlanStatus { reached, stalled, limit };
+enum class PlanStatus { reached, stalled, limit, cancelled };
 std::string to_string(PlanStatus s);
 std::string to_string(StallKind k);
 
@@ -142,6 +132,7 @@ struct PlanResult {
   double final_distance = 0.0;   // m (GoalError::distance at the end)
   double final_angle = 0.0;      // rad (GoalError::angle at the end; 0 for a plain reach)
   std::vector<StallRecord> stalls;
+  int stall_count = 0;           // stalls of the run (records can be more: several answers to one)
   std::vector<VecX> path;        // postures, first = start
   std::vector<Vec3> end_effector;
   bool collision_free = false;   // dense re-check of the whole path
@@ -151,76 +142,102 @@ struct PlanResult {
   std::vector<TaskOutcome> tasks;  // filled by plan_scenario (one per task of the scenario)
 };
 
-// SOO with the paper's local-minimum rule; on a stall asks `advisor` (may be null: then a
-// stall ends the run).
-PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor);
+// ---- the resumable SOO planner ---------------------------------------------------------------
 
-// ---- advisors ---------------------------------------------------------------------------
+// The planner's state between calls:
+//   iterating  it can go on (step / run advance it)
+//   stalled    trapped (or asked to stop for a person): waits for apply() or decline()
+//   reached, limit (iteration or stall limit), cancelled: finished
+enum class SooState { iterating, stalled, reached, limit, cancelled };
+std::string to_string(SooState s);
 
-// Interventions given in the scenario or on the command line: "on the n-th stall do X".
-struct ScriptedAction {
-  int on_stall = 1;              // 1-based
-  Intervention action;
+// What the planner looks like now; cheap enough to take every iteration.
+struct SooSnapshot {
+  SooState state = SooState::iterating;
+  VecX posture;
+  Frame end_effector;
+  GoalError error;               // to the task's goal
+  int iteration = 0;
+  double step = 0.0;
+  int stalls = 0;                // stalls so far
+  int guide_points_left = 0;     // follow_points sub-goals still to reach
+  double elapsed_ms = 0.0;       // time spent inside step/run so far
 };
-class ScriptedAdvisor : public Advisor {
+
+// What one call to step/run ended with; `stall` is set when the state is stalled.
+struct SooEvent {
+  SooState state = SooState::iterating;
+  std::optional<StallContext> stall;
+};
+
+// What apply() did with each intervention of an answer, in order.
+struct AppliedIntervention {
+  Intervention::Kind kind = Intervention::Kind::none;
+  bool applied = false;
+  std::string effect;            // "step 0.1 -> 0.06", "rejected: the motion to the posture collides", ...
+};
+
+// The design paper's SOO as an object that can be stepped, paused, answered later, observed
+// and cancelled. The problem and options are copied; the collision world they point at must
+// outlive the planner. Not thread-safe by itself: one thread drives it (the cancel flag of a
+// StopCondition may be set from any thread).
+class SooPlanner {
  public:
-  explicit ScriptedAdvisor(std::vector<ScriptedAction> actions) : actions_(std::move(actions)) {}
-  std::string name() const override { return "script"; }
-  Intervention advise(const StallContext& stall) override;
+  SooPlanner(const PlanProblem& problem, const SooOptions& options);
+  ~SooPlanner();
+  SooPlanner(const SooPlanner&) = delete;
+  SooPlanner& operator=(const SooPlanner&) = delete;
+
+  // Up to n iterations (fewer if it reaches, stalls, hits the limit or `stop` fires).
+  SooEvent step(int n = 1, const StopCondition& stop = {});
+  // Until it reaches, stalls, hits the limit, or `stop` fires (then: cancelled).
+  SooEvent run(const StopCondition& stop = {});
+
+  // The answer to the pending stall: one or several interventions, applied in order, each
+  // recorded. The planner goes on iterating when at least one was applied; when none was (all
+  // rejected, or only Kind::none) it ends stalled, as the paper's SOO does without help.
+  // When no stall is pending but the planner has not moved since it answered one, the
+  // interventions add to that answer (a person who gives a guide point now and another a few
+  // seconds later: guide points queue up after those in force). Otherwise, while iterating,
+  // they are applied as a requested stall (StallKind::requested): a person steps in unasked.
+  // On a finished planner nothing is applied (each says so).
+  std::vector<AppliedIntervention> apply(const std::vector<Intervention>& answer);
+  std::vector<AppliedIntervention> apply(const Intervention& one) { return apply(std::vector<Intervention>{one}); }
+  // No help for the pending stall: the planner ends stalled (the record names no advisor).
+  void decline();
+  // Stops the run for good (status cancelled); what was planned so far stays in the result.
+  void cancel();
+
+  SooState state() const;
+  bool finished() const;
+  const std::optional<StallContext>& pending_stall() const;
+  SooSnapshot snapshot() const;
+  // The partial result so far (path, stalls, iterations); finish() completes it.
+  const PlanResult& result() const;
+  // The result with its end-effector trace and the dense collision re-check (finish_result).
+  // The planner must be finished.
+  PlanResult finish();
+
+  // Called after every iteration and on every change of state, at most once per
+  // `min_interval_s` of wall time for iterations (0: every one); a server streams from it.
+  void set_observer(std::function<void(const SooSnapshot&)> observer, double min_interval_s = 0.0);
+
+  const PlanProblem& problem() const;
+  const SooOptions& options() const;
 
  private:
-  std::vector<ScriptedAction> actions_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
-// Automatic step-length schedule: on each stall try the next factor times the original step.
-class StepScheduleAdvisor : public Advisor {
- public:
-  explicit StepScheduleAdvisor(std::vector<double> factors = {0.75, 1.25, 0.5, 1.5, 0.6, 0.4, 2.0})
-      : factors_(std::move(factors)) {}
-  std::string name() const override { return "step-schedule"; }
-  Intervention advise(const StallContext& stall) override;
-
- private:
-  std::vector<double> factors_;
-  double base_step_ = 0.0;
-  size_t next_ = 0;
-};
-
-// Tries its advisors in order; the first one that gives help wins.
-class ChainAdvisor : public Advisor {
- public:
-  void add(std::unique_ptr<Advisor> a) { advisors_.push_back(std::move(a)); }
-  bool empty() const { return advisors_.empty(); }
-  std::string name() const override;
-  Intervention advise(const StallContext& stall) override;
-
- private:
-  std::vector<std::unique_ptr<Advisor>> advisors_;
-};
-
-// Automatic escape through OMPL: RRT-Connect from the trapped posture to a collision-free
-// posture closer to the target (inverse-kinematics solutions at the target, and samples from
-// which plain SOO reaches), returned as a joint-space guide. Over the stalled run's joints
-// (StallContext::options->active_dofs): the others keep the trapped posture's values. Defined
-// in src/plan/escape.cpp.
-struct EscapeOptions {
-  double time_limit = 1.0;      // s per escape
-  int goal_samples = 12;        // IK / sampled goal postures offered to RRT-Connect
-  unsigned seed = 1;
-};
-class EscapeAdvisor : public Advisor {
- public:
-  explicit EscapeAdvisor(EscapeOptions options = {}) : options_(options) {}
-  std::string name() const override { return "rrtconnect-escape"; }
-  Intervention advise(const StallContext& stall) override;
-
- private:
-  EscapeOptions options_;
-  unsigned calls_ = 0;
-};
+// SOO with the paper's local-minimum rule, the loop over SooPlanner with a blocking advisor:
+// on a stall asks `advisor` (may be null: then a stall ends the run). `stop` cancels it.
+PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor,
+                    const StopCondition& stop = {});
 
 // OMPL RRT-Connect from start to the target as a planner in its own right (the baseline),
-// with the same collision world and the same continuous-motion resolution.
+// with the same collision world and the same continuous-motion resolution. Defined in
+// src/plan/escape.cpp.
 struct RrtOptions {
   double time_limit = 5.0;      // s
   int goal_samples = 12;
@@ -230,34 +247,15 @@ struct RrtOptions {
   // space only, the others keep the start posture bit for bit. Empty: all of them.
   std::vector<int> active_dofs;
 };
-PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options);
+PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options, const StopCondition& stop = {});
 
-// Collision-free postures whose end effector is within tolerance of `target`, by damped
-// least-squares IK from random seeds (deterministic for a given seed). With `active_dofs`
-// (0-based; empty: all joints) IK seeds and moves only those joints; the others keep their
-// values in problem.start exactly. A reach with an orientation gets postures that meet it too
-// (IK with the target rotation; for one axis, the IK solutions that happen to meet it).
+// Collision-free postures whose end effector is within tolerance of the goal's target, by
+// damped least-squares IK from random seeds (deterministic for a given seed). With
+// `active_dofs` (0-based; empty: all joints) IK seeds and moves only those joints; the others
+// keep their values in problem.start exactly. A reach with an orientation gets postures that
+// meet it too (IK with the target rotation; for one axis, the IK solutions that happen to meet it).
 std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
                                        int max_attempts = 400, const std::vector<int>& active_dofs = {});
-
-// The end effector's positions along a path, each straight joint-space segment cut so that
-// no point of the robot moves more than `spacing` (m; <= 0: the world's resolution) within a
-// piece. The true hand trace of a path whose waypoints are far apart (RRT-Connect), for
-// pictures and path lengths.
-std::vector<Vec3> end_effector_trace(const CollisionModel& world, const std::vector<VecX>& path,
-                                     int end_effector = -1, double spacing = 0.0);
-double polyline_length(const std::vector<Vec3>& points);
-// Largest distance from a point of `a` to the nearest point of `b` (m), and the symmetric
-// Hausdorff distance max(directed(a, b), directed(b, a)); infinity when either is empty.
-double directed_hausdorff(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
-double hausdorff_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b);
-
-// The path with every waypoint dropped that a straight, collision-free joint-space motion
-// can skip (motion_is_free, the planner's own check): from each kept waypoint, the farthest
-// later one it reaches directly. First and last waypoints are kept; a path of fewer than 3
-// is returned as it is. SOO's one-joint-at-a-time staircase becomes a few straight moves, for
-// timing and replay (a motion that stops at 50 corners is not how a person moves).
-std::vector<VecX> shortcut_path(const CollisionModel& world, const std::vector<VecX>& path);
 
 // Fills end_effector, final_distance, collision_free for a result whose path is set.
 void finish_result(const PlanProblem& problem, PlanResult& result);

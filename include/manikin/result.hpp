@@ -1,7 +1,6 @@
 // Writing results: result.json, trajectory.csv, all files written atomically.
 #pragma once
 
-#include "manikin/render.hpp"
 #include "manikin/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -17,10 +16,6 @@ std::string format_json(const nlohmann::json& j);
 // index, q1..qn, x, y, z (the end effector), task (1-based index of the task the waypoint
 // belongs to).
 std::string trajectory_csv(const Scenario& scenario, const PlanResult& result);
-
-// The scenario's targets for the pictures: reach targets with their tolerance, look targets
-// with the line of sight at the end of the look; labelled when there are several tasks.
-std::vector<SvgTarget> scenario_targets(const Scenario& scenario, const CollisionModel& world, const PlanResult& result);
 
 // Writes `content` to `path` through a temporary file in the same folder and a rename, so a
 // reader never sees half a file. Throws std::runtime_error naming the path on failure.

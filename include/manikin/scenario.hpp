@@ -1,8 +1,10 @@
-// Scenario files (YAML): robot, units, start, target, obstacles, planner settings and
-// interventions, converted once to SI. docs/scenario-format.md documents every key.
+// A scenario in SI units: the robot (or the manikin of a member), the scene, the start
+// posture, the tasks, the planner settings and scripted interventions, what to evaluate.
+// Plain data of the study layer; the YAML reader that fills it is io (scenario_file.hpp), the
+// functions that run it are study.hpp. docs/scenario-format.md documents every key.
 #pragma once
 
-#include "manikin/plan.hpp"
+#include "manikin/advisor.hpp"
 
 #include <optional>
 #include <string>
@@ -17,16 +19,10 @@ struct Task {
   Kind kind = Kind::reach;
   std::string name;              // "reach mouse", "look screen", ... (or the user's)
   std::string target_name;       // the named target, if the task used one
-  Vec3 target = Vec3::Zero();    // m (reach, look)
-  int frame = -1;                // end-effector frame (reach: the hand; look: the eyes)
+  // What the moving frame must achieve (reach, look): target (m), tolerance, frame (reach:
+  // the hand; look: the eyes), orientation; the planning problem takes this very Goal.
+  Goal goal;
   std::string hand = "right";    // reach, hold: right | left
-  double tolerance = 0.005;      // m (reach)
-  OrientationKind orientation = OrientationKind::none;
-  Mat3 rotation = Mat3::Identity();
-  Vec3 axis = Vec3::UnitZ();
-  Vec3 direction = Vec3::UnitZ();
-  double angle_tolerance = 0.1745;  // rad: orientation (reach) or gaze (look)
-  double orientation_weight = 0.1;  // m per rad
   std::vector<int> active_dofs;  // empty: the planner's `active` (look: the neck)
   double duration = 0.0;         // s; 0: not given (hold: required)
   double load = 0.0;             // N at the hand, downwards (hold; may be given on a reach)
@@ -99,44 +95,7 @@ struct Scenario {
   Location start_location;
 };
 
-// Throw InputError ("file:line:col: error: ...") on anything malformed or unknown.
-Scenario load_scenario(const std::string& path);
-Scenario parse_scenario(const std::string& yaml_text, const std::string& file_name);
-
-// Parses "0.08", "0.08 rad", "4.5 deg", "40 cm", ... (unit words: m cm mm rad deg).
-// `default_factor` converts a bare number; throws std::invalid_argument if malformed.
-double parse_quantity(const std::string& text, double default_factor, bool angle);
-
-// One scripted intervention written as YAML, e.g. "{on_stall: 1, set_step: 0.06 rad}" (the
-// CLI's --intervene), in the scenario's units and checked against its robot. Errors name
-// `origin` as their file.
-ScriptedAction parse_intervention(const Scenario& scenario, const std::string& yaml_text,
-                                  const std::string& origin);
-
-// Checks that need the collision world: the start posture must be free. Throws InputError
-// located at the start posture.
-void check_scenario_world(const Scenario& scenario, const CollisionModel& world);
-
-// The planning question of one task (default: the first) in a collision world built from the
-// scenario, starting at `start` (empty: the scenario's start).
-PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world, size_t task = 0,
-                         const VecX& start = VecX());
-
-// The scenario with the manikin of another member (a description as `manikin member` takes),
-// placed the same way, with the same start joint values (clamped into the new limits).
-// Throws InputError if the robot is not the manikin or the description is bad.
-Scenario scenario_for_member(const Scenario& scenario, const std::string& member);
-
-// The task whose moving frame the pictures and the joined end-effector trace follow: the first
-// reach (the hand), or the first task when there is none.
-size_t first_reach_task(const Scenario& scenario);
-
-// Runs the scenario's planner (or `planner` when non-empty: soo | soo-auto | rrtconnect) on
-// each task in turn, from the posture the previous one ended in, with the scenario's
-// interventions as scripted advice for soo and soo-auto (stall numbers count over the whole
-// sequence). The result joins the tasks' paths and stalls; result.tasks says what each task
-// did. The sequence stops at the first task that is not reached.
-PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world,
-                         const std::string& planner = "");
+// The planners plan_scenario runs: soo | soo-auto | rrtconnect.
+const std::vector<std::string>& planner_names();
 
 }  // namespace manikin

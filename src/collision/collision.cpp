@@ -1,137 +1,20 @@
-#include "manikin/collision.hpp"
+// The collision world's queries: posture checks, clearances, continuous motion checks. The
+// scene's geometry is built in scene_geometry.cpp; collision_internal.hpp holds the layouts.
+#include "collision_internal.hpp"
 
-#include <fcl/fcl.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/capsule_capsule.h>
 #include <fcl/narrowphase/detail/traversal/collision/mesh_shape_collision_traversal_node.h>
 #include <fcl/narrowphase/detail/traversal/collision_node.h>
 
-#include <algorithm>
 #include <atomic>
 #include <bit>
-#include <cmath>
-#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <stdexcept>
 
 namespace manikin {
 
-using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
-
-struct CollisionModel::Impl {
-  std::vector<Geometry> scene_geometry;
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> scene_objects;  // static, AABBs computed
-  // For distance queries: the same objects, except that convex meshes are triangle BVHs here.
-  // FCL 0.7's GJK distance to an fcl::Convex can overstate the gap near contact (by
-  // millimetres; tests/test_collision.cpp checks planar distances exactly), which conservative
-  // advancement cannot tolerate; its yes/no collision test on fcl::Convex is exact and cheap.
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> distance_bvh;  // null: use scene_objects
-  // The motion check's cheap lower bound for those: the distance to the mesh's oriented
-  // bounding box (one GJK on two boxes instead of one per triangle); the exact BVH distance
-  // serves min_distance.
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> bound_box;
-  const fcl::CollisionObjectd& distance_object(size_t i) const {
-    return distance_bvh[i] ? *distance_bvh[i] : *scene_objects[i];
-  }
-  // The triangle BVH of each non-convex mesh obstacle (null for the others), for the
-  // collision and clearance shortcuts below.
-  std::vector<const fcl::BVHModel<fcl::OBBRSSd>*> scene_mesh;
-  std::vector<Geometry> link_geometry;
-  std::vector<Frame> link_offset;   // pose of the FCL shape in its link's frame
-  // Capsules and spheres: the segment (in the FCL shape's frame) that, swept by the radius,
-  // is the shape (a sphere's is a point). Boxes: rounded = false.
-  std::vector<char> rounded;
-  std::vector<Vec3> seg_a, seg_b;
-  std::vector<double> seg_radius;
-  std::vector<std::pair<int, int>> self_pairs;
-  // link_sweep(i, k): bound on how far any point of link i moves per unit motion of dof k.
-  MatX link_sweep;
-  // moves[i * num_dof + k]: dof k moves link i (its frame is distal to dof k's frame).
-  std::vector<char> moves;
-  std::uint64_t id = 0;  // unique per model: what a CollisionData's reference posture belongs to
-};
-
-struct CollisionData::Impl {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> links;
-  // Per-link (then per self pair) clearance lower bounds of the last clearance evaluation.
-  VecX clearance;
-  // The clearances at one posture, kept so that the several candidate motions that start
-  // from the same posture (one SOO iteration) evaluate it once.
-  VecX cached_q;
-  VecX cached_clearance;
-  bool cache_valid = false;
-  // The last posture this workspace found collision-free (with the model `ref_model`). A later
-  // posture check only tests the links that moved relative to it (see frames_collide).
-  VecX ref_q;
-  std::uint64_t ref_model = 0;  // 0: none
-  std::vector<char> moved;         // per link: moved relative to the reference (scratch)
-  std::vector<char> motion_moved;  // per link: moved by the motion being checked (scratch)
-  std::vector<int> moved_dofs;  // scratch
-  std::vector<Vec3> seg_a, seg_b;  // world segments of the rounded links, by place_links
-  VecX sweep, q;  // scratch
-};
-
 namespace {
-
-fcl::Transform3d to_fcl(const Frame& f) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = f.R;
-  T.translation() = f.p;
-  return T;
-}
-
-Geometry mesh_bvh(const Obstacle& o) {
-  auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Triangle> tris;
-  tris.reserve(o.triangles.size());
-  for (const auto& t : o.triangles) tris.emplace_back(t[0], t[1], t[2]);
-  bvh->beginModel(static_cast<int>(tris.size()), static_cast<int>(o.vertices.size()));
-  bvh->addSubModel(o.vertices, tris);
-  bvh->endModel();
-  return bvh;
-}
-
-// Oriented bounding box of a mesh obstacle (axes from its first triangle's normal and
-// longest edge), as an FCL box placed in the world.
-std::unique_ptr<fcl::CollisionObjectd> mesh_bounding_box(const Obstacle& o) {
-  const auto& t = o.triangles.front();
-  const Vec3 a = o.vertices[t[0]], b = o.vertices[t[1]], c = o.vertices[t[2]];
-  Vec3 z = (b - a).cross(c - a).normalized();
-  Vec3 e = b - a;
-  if ((c - b).norm() > e.norm()) e = c - b;
-  if ((a - c).norm() > e.norm()) e = a - c;
-  const Vec3 x = (e - e.dot(z) * z).normalized();
-  Mat3 R;
-  R << x, z.cross(x), z;
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const Vec3& v : o.vertices) {
-    const Vec3 l = R.transpose() * v;
-    lo = lo.cwiseMin(l);
-    hi = hi.cwiseMax(l);
-  }
-  Frame f;
-  f.R = R;
-  f.p = R * (0.5 * (lo + hi));
-  const Frame placed = Frame::from_pose(o.pose) * f;
-  auto box = std::make_unique<fcl::CollisionObjectd>(
-      std::make_shared<fcl::Boxd>((hi - lo).cwiseMax(Vec3::Constant(1e-9))), to_fcl(placed));
-  box->computeAABB();
-  return box;
-}
-
-Geometry scene_geometry(const Obstacle& o) {
-  switch (o.kind) {
-    case Obstacle::Kind::box: return std::make_shared<fcl::Boxd>(o.size);
-    case Obstacle::Kind::sphere: return std::make_shared<fcl::Sphered>(o.radius);
-    case Obstacle::Kind::mesh: {
-      if (o.convex) {
-        auto verts = std::make_shared<std::vector<fcl::Vector3d>>(o.vertices.begin(), o.vertices.end());
-        auto faces = std::make_shared<std::vector<int>>();
-        for (const auto& t : o.triangles) faces->insert(faces->end(), {3, t[0], t[1], t[2]});
-        return std::make_shared<fcl::Convexd>(verts, static_cast<int>(o.triangles.size()), faces);
-      }
-      return mesh_bvh(o);
-    }
-  }
-  return nullptr;
-}
 
 // FCL shape for a link and its pose in the link's frame.
 std::pair<Geometry, Frame> link_geometry(const LinkShape& s) {
@@ -155,65 +38,36 @@ std::pair<Geometry, Frame> link_geometry(const LinkShape& s) {
   return {nullptr, offset};
 }
 
-double aabb_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
-  double s = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    const double g = std::max({a.min_[i] - b.max_[i], b.min_[i] - a.max_[i], 0.0});
-    s += g * g;
-  }
-  return std::sqrt(s);
+bool same_bits(const Frame& a, const Frame& b) {
+  return std::memcmp(a.R.data(), b.R.data(), sizeof(double) * 9) == 0 &&
+         std::memcmp(a.p.data(), b.p.data(), sizeof(double) * 3) == 0;
 }
 
-// Shapes further apart than this are not handed to FCL's narrow phase: the culling tests
-// below (exact capsule distances, exact bounding boxes) skip a pair only when it is at least
-// this far from contact, far beyond the GJK solvers' tolerance (1e-6), so FCL would have
-// answered "no contact" for it as well.
-constexpr double kCullMargin = 1e-4;
-
-// Distance between the segments p1-q1 and p2-q2 (closest points by clamped minimisation,
-// Ericson, Real-Time Collision Detection, 5.1.9).
-double segment_distance(const Vec3& p1, const Vec3& q1, const Vec3& p2, const Vec3& q2) {
-  const Vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  constexpr double tiny = 1e-24;
-  double s = 0.0, t = 0.0;
-  if (a <= tiny && e <= tiny) return r.norm();
-  if (a <= tiny) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= tiny) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p1 + s * d1 - (p2 + t * d2)).norm();
-}
-
-// Places every link object at the frames of data.kin (and the world segments of the rounded
-// links).
+// Places every link at the frames of data.kin: the pose of its FCL shape, the box FCL would
+// give it, its exact bounding box and (capsules, spheres) its world segment. A link whose frame
+// is bitwise the one it was last placed at, with this model, keeps its placement: the same
+// arithmetic on the same numbers would give it again.
 void place_links(const CollisionModel& model, CollisionData& data) {
   const auto& M = model.impl();
   auto& D = data.impl();
-  auto& links = D.links;
   const auto& shapes = model.robot().links;
-  for (size_t i = 0; i < links.size(); ++i) {
-    const Frame F = data.kin.frames[shapes[i].frame] * M.link_offset[i];
-    links[i]->setTransform(to_fcl(F));
-    links[i]->computeAABB();
+  const bool same_model = D.placed_model == M.id;
+  D.placed_model = M.id;
+  for (size_t i = 0; i < D.links.size(); ++i) {
+    const Frame& L = data.kin.frames[shapes[i].frame];
+    if (same_model && same_bits(L, D.placed_frame[i])) continue;
+    D.placed_frame[i] = L;
+    const Frame F = L * M.link_offset[i];
+    auto& P = D.links[i];
+    P.tf = to_fcl(F);
+    P.aabb = fcl_object_aabb(*M.link_geometry[i], P.tf);
     if (M.rounded[i]) {
-      D.seg_a[i] = F.apply(M.seg_a[i]);
-      D.seg_b[i] = F.apply(M.seg_b[i]);
+      P.a = F.apply(M.seg_a[i]);
+      P.b = F.apply(M.seg_b[i]);
+      const Vec3 r = Vec3::Constant(M.seg_radius[i] + kCullMargin);
+      D.bounds.set(i, Bounds{P.a.cwiseMin(P.b) - r, P.a.cwiseMax(P.b) + r});
+    } else {
+      D.bounds.set(i, box_bounds(F.R, F.p, M.box_half[i] + Vec3::Constant(kCullMargin)));
     }
   }
 }
@@ -252,49 +106,65 @@ bool mesh_shape_collides(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::Tra
   return result.isCollision();
 }
 
-// Link i against scene object o.
-bool link_obstacle_collides(const CollisionModel& model, CollisionData& data, int i, size_t o) {
-  const auto& M = model.impl();
-  const fcl::CollisionObjectd& link = *data.impl().links[i];
-  const fcl::CollisionObjectd& obj = *M.scene_objects[o];
-  if (!link.getAABB().overlap(obj.getAABB())) return false;
-  if (const auto* mesh = M.scene_mesh[o]) {
-    const fcl::CollisionGeometryd* g = M.link_geometry[i].get();
-    switch (g->getNodeType()) {
-      case fcl::GEOM_CAPSULE:
-        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Capsuled*>(g),
-                                   link.getTransform());
-      case fcl::GEOM_SPHERE:
-        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Sphered*>(g),
-                                   link.getTransform());
-      case fcl::GEOM_BOX:
-        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Boxd*>(g),
-                                   link.getTransform());
-      default: break;
-    }
-  }
-  fcl::CollisionRequestd request;
-  request.gjk_solver_type = fcl::GST_LIBCCD;  // exact here, and faster than GST_INDEP
-  fcl::CollisionResultd result;
-  return fcl::collide(&link, &obj, request, result) > 0;
-}
-
-// Links a and b against each other.
-bool links_collide(const CollisionModel& model, CollisionData& data, int a, int b) {
-  const auto& M = model.impl();
-  auto& D = data.impl();
-  const fcl::CollisionObjectd& A = *D.links[a];
-  const fcl::CollisionObjectd& B = *D.links[b];
-  if (!A.getAABB().overlap(B.getAABB())) return false;
-  // Capsules and spheres: their exact distance (segment to segment, less the radii) first.
-  if (M.rounded[a] && M.rounded[b] &&
-      segment_distance(D.seg_a[a], D.seg_b[a], D.seg_a[b], D.seg_b[b]) >
-          M.seg_radius[a] + M.seg_radius[b] + kCullMargin)
-    return false;
+// FCL's yes/no collision test (libccd's GJK: exact here, and faster than GST_INDEP) on two
+// placed geometries; fcl::collide on two CollisionObjects calls this very function with their
+// geometries and transforms.
+bool fcl_collides(const fcl::CollisionGeometryd* a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd* b,
+                  const fcl::Transform3d& tb) {
   fcl::CollisionRequestd request;
   request.gjk_solver_type = fcl::GST_LIBCCD;
   fcl::CollisionResultd result;
-  return fcl::collide(&A, &B, request, result) > 0;
+  return fcl::collide(a, ta, b, tb, request, result) > 0;
+}
+
+// Link i against scene object o, whose exact bounding boxes (the link's grown by kCullMargin)
+// overlap: frames_collide tests those first, for all obstacles at once. Two more tests leave out
+// pairs that are not in contact before FCL's narrow phase decides the rest:
+// - FCL's own bounding boxes do not overlap (the test of plain FCL broad phases, kept so that
+//   the pairs handed to FCL are among those it was handed before);
+// - a capsule or sphere against a box: their exact distance (segment to box, less the radius)
+//   exceeds kCullMargin. These pairs are most of the narrow-phase work in a scene of boxes
+//   (libccd's GJK on a capsule and a box, about a microsecond; the exact distance, a few tens
+//   of nanoseconds), and nearly all of them are apart: FCL's loose box around a long capsule
+//   (a cube around its bounding sphere) overlaps walls it is nowhere near.
+bool link_obstacle_collides(const CollisionModel& model, CollisionData& data, int i, size_t o) {
+  const auto& M = model.impl();
+  const auto& S = model.scene_geometry()->impl();
+  const auto& P = data.impl().links[i];
+  const fcl::CollisionObjectd& obj = *S.objects[o];
+  if (!aabb_overlap(P.aabb, obj.getAABB())) return false;
+  if (M.rounded[i] && S.is_box[o]) {
+    const double reach = M.seg_radius[i] + kCullMargin;
+    if (segment_box_distance_sq(P.a, P.b, S.box[o]) > reach * reach) return false;
+  }
+  const fcl::CollisionGeometryd* g = M.link_geometry[i].get();
+  if (const auto* mesh = S.mesh[o]) {
+    switch (g->getNodeType()) {
+      case fcl::GEOM_CAPSULE:
+        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Capsuled*>(g), P.tf);
+      case fcl::GEOM_SPHERE:
+        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Sphered*>(g), P.tf);
+      case fcl::GEOM_BOX:
+        return mesh_shape_collides(*mesh, obj.getTransform(), *static_cast<const fcl::Boxd*>(g), P.tf);
+      default: break;
+    }
+  }
+  return fcl_collides(g, P.tf, obj.collisionGeometry().get(), obj.getTransform());
+}
+
+// Links a and b against each other, whose exact bounding boxes (grown by kCullMargin) overlap:
+// FCL's bounding boxes, then for capsules and spheres their exact distance (segment to segment,
+// less the radii); only pairs closer than kCullMargin beyond their radii go to GJK.
+bool links_collide(const CollisionModel& model, CollisionData& data, int a, int b) {
+  const auto& M = model.impl();
+  const auto& D = data.impl();
+  const auto& A = D.links[a];
+  const auto& B = D.links[b];
+  if (!aabb_overlap(A.aabb, B.aabb)) return false;
+  if (M.rounded[a] && M.rounded[b] &&
+      segment_distance(A.a, A.b, B.a, B.b) > M.seg_radius[a] + M.seg_radius[b] + kCullMargin)
+    return false;
+  return fcl_collides(M.link_geometry[a].get(), A.tf, M.link_geometry[b].get(), B.tf);
 }
 
 // Marks in D.moved the links that posture q moves relative to posture ref (every link when
@@ -308,13 +178,14 @@ bool mark_moved(const CollisionModel& model, CollisionData& data, const VecX* re
     std::fill(D.moved.begin(), D.moved.end(), 1);
     return false;
   }
-  D.moved_dofs.clear();
+  const int nw = M.link_words;
+  D.moved_words.assign(nw, 0);
   for (int k = 0; k < nd; ++k)
-    if (std::bit_cast<std::uint64_t>((*ref)[k]) != std::bit_cast<std::uint64_t>(q[k])) D.moved_dofs.push_back(k);
+    if (std::bit_cast<std::uint64_t>((*ref)[k]) != std::bit_cast<std::uint64_t>(q[k]))
+      for (int w = 0; w < nw; ++w) D.moved_words[w] |= M.dof_links[static_cast<size_t>(k) * nw + w];
   bool some_still = false;
   for (int i = 0; i < nl; ++i) {
-    char m = 0;
-    for (int k : D.moved_dofs) m |= M.moves[static_cast<size_t>(i) * nd + k];
+    const char m = static_cast<char>((D.moved_words[i / 64] >> (i % 64)) & 1u);
     D.moved[i] = m;
     some_still |= !m;
   }
@@ -331,33 +202,49 @@ bool frames_collide(const CollisionModel& model, CollisionData& data, const VecX
   place_links(model, data);
   ++data.posture_checks;
   const auto& M = model.impl();
+  const auto& S = model.scene_geometry()->impl();
+  const size_t no = S.objects.size();
   auto& D = data.impl();
   const bool have_ref = D.ref_model == M.id;
   if (mark_moved(model, data, have_ref ? &D.ref_q : nullptr, q)) ++data.partial_checks;
   const int nl = static_cast<int>(D.links.size());
+  char* hit = D.hit.data();
   for (int i = 0; i < nl; ++i) {
     if (!D.moved[i]) continue;
-    for (size_t o = 0; o < M.scene_objects.size(); ++o)
-      if (link_obstacle_collides(model, data, i, o)) return true;
+    overlaps(D.bounds, i, S.bounds, hit);
+    for (size_t o = 0; o < no; ++o)
+      if (hit[o] && link_obstacle_collides(model, data, i, o)) return true;
   }
   if (model.options().self_collision)
     for (const auto& [a, b] : M.self_pairs)
-      if ((D.moved[a] || D.moved[b]) && links_collide(model, data, a, b)) return true;
+      if (((D.moved[a] | D.moved[b]) & D.bounds.overlap(a, b)) && links_collide(model, data, a, b)) return true;
   D.ref_q = q;
   D.ref_model = M.id;
   return false;
 }
 
-// Exact distance of two objects; 0 when they touch.
-double pair_distance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+// Exact distance of two placed geometries (FCL's own GJK); 0 when they touch. fcl::distance
+// on two CollisionObjects calls this very function with their geometries and transforms.
+double pair_distance(const fcl::CollisionGeometryd* a, const fcl::Transform3d& ta, const fcl::CollisionGeometryd* b,
+                     const fcl::Transform3d& tb) {
   fcl::DistanceRequestd request;
   // FCL's own GJK for distances: libccd's overstates the distance between a box and a convex
   // polytope (by up to centimetres; bench_collision counts it), and conservative advancement
   // needs a distance that is never too large. libccd stays for the yes/no collision test,
   // where it is exact and about 4x faster.
   request.gjk_solver_type = fcl::GST_INDEP;
+  // Two capsules: fcl::distance with GST_INDEP answers with FCL's closed form,
+  // detail::capsuleCapsuleDistance (GJKSolver_indep's specialisation), called here directly:
+  // the same value without the dispatch, request and traversal node around it.
+  if (a->getNodeType() == fcl::GEOM_CAPSULE && b->getNodeType() == fcl::GEOM_CAPSULE) {
+    double d = 0.0;
+    fcl::Vector3d pa, pb;
+    fcl::detail::capsuleCapsuleDistance(*static_cast<const fcl::Capsuled*>(a), ta,
+                                        *static_cast<const fcl::Capsuled*>(b), tb, &d, &pa, &pb);
+    return d <= 1e-12 ? 0.0 : d;
+  }
   fcl::DistanceResultd result;
-  const double d = fcl::distance(&a, &b, request, result);
+  const double d = fcl::distance(a, ta, b, tb, request, result);
   if (d <= 1e-12) return 0.0;
   return d;
 }
@@ -417,66 +304,116 @@ double mesh_clearance_bound(const fcl::BVHModel<fcl::OBBRSSd>& mesh, const fcl::
   return best;
 }
 
+// What FCL's GJK distance may fall short of the true distance by: its answer is the distance
+// between two points of the shapes (convex combinations of their support points), exact but for
+// rounding, a few 1e-16 m at the scale of a body.
+constexpr double kRoundingAllowance = 1e-9;
+
 // Lower bounds on each link's clearance (and each self pair's) at the frames of data.kin, into
 // data.impl().clearance: exact FCL distances where bounding boxes overlap, bounding-box gaps
 // elsewhere (a gap never exceeds the true distance). With `exact`, true distances throughout.
-// With `start` (the clearances at the start of the same motion, whose links D.motion_moved marks), the
-// entries of the links that did not move are copied from it: they are where they were then.
-// Returns the smallest; 0 means contact.
+// With `start` (the clearances at the start of the same motion, whose links D.motion_moved
+// marks), the entries of the links that did not move are copied from it: they are where they
+// were then. Returns the smallest; 0 means contact.
+//
+// A link's clearance is the least of one value per obstacle (a gap, an FCL distance or, for a
+// triangle mesh, a bound from its BVH). The values that need a distance query are not all
+// computed: each has a lower bound (the gap, or for a capsule or sphere against a box their
+// exact distance less kRoundingAllowance), and one whose bound is no less than the least value
+// found so far cannot change it. Taken by increasing bound, usually only the nearest obstacle
+// is queried. The least value is the one the full loop finds, bit for bit. (A mesh bound is
+// capped at the least value found so far, which is why with a mesh in the loop the obstacles
+// keep their order: each then sees the cap it saw in the full loop.)
 double frames_clearance(const CollisionModel& model, CollisionData& data, bool exact, const VecX* start = nullptr) {
   const std::vector<char>& moved = data.impl().motion_moved;
   place_links(model, data);
   ++data.posture_checks;
   const auto& M = model.impl();
+  const auto& S = model.scene_geometry()->impl();
   auto& D = data.impl();
   const auto& links = D.links;
   const int nl = static_cast<int>(links.size());
+  const int no = static_cast<int>(S.objects.size());
   const bool self = model.options().self_collision;
   D.clearance.resize(nl + (self ? static_cast<int>(M.self_pairs.size()) : 0));
-  auto visit = [&](const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, double& best) {
-    const double gap = aabb_gap(a.getAABB(), b.getAABB());
-    if (gap >= best) return;
-    if (gap > 0.0 && !exact) {
-      best = gap;
-      return;
-    }
-    best = std::min(best, pair_distance(a, b));
-  };
   double smallest = std::numeric_limits<double>::infinity();
+  // The candidate kinds: a known value (a gap), the distance to a prism's bounding box, a bound
+  // from a mesh's BVH, the distance to the obstacle's distance object.
+  enum Kind : int { kKnown, kBoundBox, kMesh, kDistance };
   for (int i = 0; i < nl; ++i) {
     if (start && !moved[i]) {
       D.clearance[i] = (*start)[i];
       smallest = std::min(smallest, D.clearance[i]);
       continue;
     }
-    double best = std::numeric_limits<double>::infinity();
-    for (size_t o = 0; o < M.scene_objects.size(); ++o) {
-      if (!exact && M.bound_box[o]) {
-        // A lower bound from the prism's bounding volumes.
-        const double gap = aabb_gap(links[i]->getAABB(), M.bound_box[o]->getAABB());
-        if (gap >= best) continue;
-        if (gap > 0.0) {  // disjoint bounding boxes: their gap is bound enough
-          best = gap;
-          continue;
-        }
-        // Overlapping bounding boxes: the distance to the prism's oriented box, one GJK on two
-        // boxes. Measured cheaper overall than refining it with the triangle BVH near contact
-        // (the motion check then walks the grid with plain collision tests).
-        best = std::min(best, pair_distance(*links[i], *M.bound_box[o]));
+    const auto& P = links[i];
+    const bool round = M.rounded[i];
+    const double radius = M.seg_radius[i];
+    const fcl::CollisionGeometryd* g = M.link_geometry[i].get();
+    auto box_bound = [&](const OrientedBox& box) {
+      return std::max(0.0, std::sqrt(segment_box_distance_sq(P.a, P.b, box)) - radius - kRoundingAllowance);
+    };
+    // Each obstacle's value or lower bound, in the obstacles' order. (kind and index packed in
+    // `obstacle`: index * 4 + kind.)
+    auto& cand = D.candidates;
+    cand.clear();
+    bool mesh_in_loop = false;
+    for (int o = 0; o < no; ++o) {
+      if (!exact && S.bound_box[o]) {
+        // A convex prism, in a motion check: a lower bound from its bounding volumes. Disjoint
+        // bounding boxes: their gap is bound enough. Overlapping bounding boxes: the distance to
+        // the prism's oriented box, one GJK on two boxes (measured cheaper overall than
+        // refining it with the triangle BVH near contact: the motion check then walks the grid
+        // with plain collision tests).
+        const double gap = aabb_gap(P.aabb, S.bound_box[o]->getAABB());
+        if (gap > 0.0)
+          cand.push_back({gap, o * 4 + kKnown});
+        else
+          cand.push_back({round ? box_bound(S.bound_box_shape[o]) : 0.0, o * 4 + kBoundBox});
         continue;
       }
-      if (!exact && M.scene_mesh[o] && M.rounded[i]) {
+      if (!exact && S.mesh[o] && round) {
         // A triangle mesh: the distance to its nearest leaf bounding volume (or the gap between
         // the bounding boxes, when larger), a lower bound without any triangle distance.
-        const double gap = aabb_gap(links[i]->getAABB(), M.scene_objects[o]->getAABB());
-        if (gap >= best) continue;
-        const double bound = mesh_clearance_bound(*M.scene_mesh[o], M.scene_objects[o]->getTransform(), D.seg_a[i],
-                                                  D.seg_b[i], M.seg_radius[i], std::min(best, kMeshBoundCap));
-        best = std::min(best, std::max(gap, bound));
-        if (best <= 0.0) break;
+        cand.push_back({aabb_gap(P.aabb, S.objects[o]->getAABB()), o * 4 + kMesh});
+        mesh_in_loop = true;
         continue;
       }
-      visit(*links[i], M.distance_object(o), best);
+      const double gap = aabb_gap(P.aabb, S.distance_object(o).getAABB());
+      if (gap > 0.0 && !exact) {
+        cand.push_back({gap, o * 4 + kKnown});
+        continue;
+      }
+      cand.push_back({round && S.is_box[o] ? std::max(gap, box_bound(S.box[o])) : gap, o * 4 + kDistance});
+    }
+    if (!mesh_in_loop)
+      std::sort(cand.begin(), cand.end(), [](const auto& x, const auto& y) { return x.bound < y.bound; });
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& c : cand) {
+      if (c.bound >= best) {
+        if (mesh_in_loop) continue;
+        break;  // (sorted: so are all the others)
+      }
+      const int o = c.obstacle / 4;
+      switch (c.obstacle % 4) {
+        case kKnown: best = c.bound; break;
+        case kBoundBox: {
+          const fcl::CollisionObjectd& box = *S.bound_box[o];
+          best = std::min(best, pair_distance(g, P.tf, box.collisionGeometry().get(), box.getTransform()));
+          break;
+        }
+        case kMesh: {
+          const double bound = mesh_clearance_bound(*S.mesh[o], S.objects[o]->getTransform(), P.a, P.b, radius,
+                                                    std::min(best, kMeshBoundCap));
+          best = std::min(best, std::max(c.bound, bound));
+          break;
+        }
+        default: {
+          const fcl::CollisionObjectd& obj = S.distance_object(o);
+          best = std::min(best, pair_distance(g, P.tf, obj.collisionGeometry().get(), obj.getTransform()));
+          break;
+        }
+      }
       if (best <= 0.0) break;
     }
     D.clearance[i] = best;
@@ -486,10 +423,14 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
     for (size_t p = 0; p < M.self_pairs.size(); ++p) {
       const auto [a, b] = M.self_pairs[p];
       double best = std::numeric_limits<double>::infinity();
-      if (start && !moved[a] && !moved[b])
+      if (start && !moved[a] && !moved[b]) {
         best = (*start)[nl + static_cast<long>(p)];
-      else
-        visit(*links[a], *links[b], best);
+      } else {
+        const double gap = aabb_gap(links[a].aabb, links[b].aabb);
+        best = gap > 0.0 && !exact
+                   ? gap
+                   : pair_distance(M.link_geometry[a].get(), links[a].tf, M.link_geometry[b].get(), links[b].tf);
+      }
       D.clearance[nl + static_cast<long>(p)] = best;
       smallest = std::min(smallest, best);
     }
@@ -499,32 +440,21 @@ double frames_clearance(const CollisionModel& model, CollisionData& data, bool e
 }  // namespace
 
 CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions options)
-    : robot_(std::move(robot)), scene_(std::move(scene)), options_(options),
-      impl_(std::make_unique<Impl>()) {
+    : CollisionModel(std::move(robot), make_scene_geometry(std::move(scene)), options) {}
+
+CollisionModel::CollisionModel(Robot robot, std::shared_ptr<const SceneGeometry> scene, CollisionOptions options)
+    : robot_(std::move(robot)), scene_(std::move(scene)), options_(options), impl_(std::make_unique<Impl>()) {
+  if (!scene_) throw std::invalid_argument("collision model without a scene geometry");
   if (!(options_.resolution > 0.0)) throw std::invalid_argument("collision resolution must be positive");
-  for (const Obstacle& o : scene_.obstacles) {
-    Geometry g = scene_geometry(o);
-    auto obj = std::make_unique<fcl::CollisionObjectd>(g, to_fcl(Frame::from_pose(o.pose)));
-    obj->computeAABB();
-    impl_->scene_mesh.push_back(o.kind == Obstacle::Kind::mesh && !o.convex
-                                    ? static_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(g.get())
-                                    : nullptr);
-    impl_->scene_geometry.push_back(g);
-    impl_->scene_objects.push_back(std::move(obj));
-    std::unique_ptr<fcl::CollisionObjectd> exact, bound;
-    if (o.kind == Obstacle::Kind::mesh && o.convex) {
-      exact = std::make_unique<fcl::CollisionObjectd>(mesh_bvh(o), to_fcl(Frame::from_pose(o.pose)));
-      exact->computeAABB();
-      bound = mesh_bounding_box(o);
-    }
-    impl_->distance_bvh.push_back(std::move(exact));
-    impl_->bound_box.push_back(std::move(bound));
-  }
   for (const LinkShape& s : robot_.links) {
     auto [g, offset] = link_geometry(s);
+    // The shape's local bounding volumes (what fcl::CollisionObject's constructor computes, on
+    // the shared geometry): once, here. CollisionData never makes a CollisionObject of a link,
+    // so nothing writes to these shapes afterwards.
+    g->computeLocalAABB();
     impl_->link_geometry.push_back(g);
     impl_->link_offset.push_back(offset);
-    Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+    Vec3 a = Vec3::Zero(), b = Vec3::Zero(), half = Vec3::Zero();
     double radius = 0.0;
     bool rounded = false;
     if (g->getNodeType() == fcl::GEOM_CAPSULE) {
@@ -536,11 +466,14 @@ CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions option
     } else if (g->getNodeType() == fcl::GEOM_SPHERE) {
       radius = static_cast<const fcl::Sphered&>(*g).radius;
       rounded = true;
+    } else {
+      half = 0.5 * static_cast<const fcl::Boxd&>(*g).side;
     }
     impl_->rounded.push_back(rounded);
     impl_->seg_a.push_back(a);
     impl_->seg_b.push_back(b);
     impl_->seg_radius.push_back(radius);
+    impl_->box_half.push_back(half);
   }
   static std::atomic<std::uint64_t> next_id{1};
   impl_->id = next_id++;
@@ -578,10 +511,12 @@ CollisionModel::CollisionModel(Robot robot, Scene scene, CollisionOptions option
     }
     sweep_radius_[k] = r;
   }
-  impl_->moves.assign(robot_.links.size() * static_cast<size_t>(m.num_dof()), 0);
+  impl_->link_words = static_cast<int>((robot_.links.size() + 63) / 64);
+  impl_->dof_links.assign(static_cast<size_t>(m.num_dof()) * impl_->link_words, 0);
   for (size_t i = 0; i < robot_.links.size(); ++i)
     for (int k = 0; k < m.num_dof(); ++k)
-      impl_->moves[i * m.num_dof() + k] = m.is_ancestor(m.frame_of_dof(k), robot_.links[i].frame);
+      if (m.is_ancestor(m.frame_of_dof(k), robot_.links[i].frame))
+        impl_->dof_links[static_cast<size_t>(k) * impl_->link_words + i / 64] |= std::uint64_t{1} << (i % 64);
   impl_->link_sweep = MatX::Zero(static_cast<long>(robot_.links.size()), m.num_dof());
   for (size_t i = 0; i < robot_.links.size(); ++i) {
     const LinkShape& s = robot_.links[i];
@@ -611,10 +546,13 @@ CollisionData::CollisionData(const CollisionModel& model)
   impl_->sweep.resize(static_cast<long>(nl));
   impl_->moved.assign(nl, 1);
   impl_->motion_moved.assign(nl, 1);
-  impl_->seg_a.assign(nl, Vec3::Zero());
-  impl_->seg_b.assign(nl, Vec3::Zero());
-  for (const auto& g : model.impl().link_geometry)
-    impl_->links.push_back(std::make_unique<fcl::CollisionObjectd>(g, fcl::Transform3d::Identity()));
+  // Placements of its own: making a workspace writes nothing to the model (an
+  // fcl::CollisionObject around the model's shapes would: its constructor recomputes the
+  // shape's local bounding volumes).
+  impl_->links.resize(nl);
+  impl_->bounds.resize(nl);
+  impl_->placed_frame.resize(nl);
+  impl_->hit.resize(model.scene_geometry()->impl().objects.size());
 }
 CollisionData::~CollisionData() = default;
 CollisionData::CollisionData(CollisionData&&) noexcept = default;
@@ -670,11 +608,12 @@ bool motion_is_free(const CollisionModel& model, CollisionData& data, const VecX
   bool near = false;   // clearance proved less than a grid step: plain tests from here on
   D.q.resize(q0.size());
   // The links this motion moves: the others keep their clearance from the start posture.
-  for (int i = 0; i < nl; ++i) {
-    char m = 0;
-    for (int j = 0; j < km.num_dof(); ++j) m |= M.moves[static_cast<size_t>(i) * km.num_dof() + j] && q1[j] != q0[j];
-    D.motion_moved[i] = m;
-  }
+  const int nw = M.link_words;
+  D.moved_words.assign(nw, 0);
+  for (int j = 0; j < km.num_dof(); ++j)
+    if (q1[j] != q0[j])
+      for (int w = 0; w < nw; ++w) D.moved_words[w] |= M.dof_links[static_cast<size_t>(j) * nw + w];
+  for (int i = 0; i < nl; ++i) D.motion_moved[i] = static_cast<char>((D.moved_words[i / 64] >> (i % 64)) & 1u);
   for (;;) {
     if (near) {
       // Close to an obstacle a distance query rarely proves more than the next grid point, and

@@ -1,16 +1,23 @@
 // Visibility by ray casting on Embree 3 (see visibility.hpp and docs/visibility.md).
 //
 // Embree layout:
-//   VisibilityModel: one device; one scene of the obstacles (a triangle geometry per box or
+//   VisibilityScene: one device; one scene of the obstacles (a triangle geometry per box or
 //     mesh obstacle, one user geometry holding every sphere obstacle as an exact sphere),
 //     flags ROBUST (robust traversal, against rays slipping through a shared edge), high
-//     build quality, committed once.
-//   VisibilityData: one scene per workspace, DYNAMIC, low build quality: an instance of the
-//     model's scene (identity transform) plus the body: a user geometry of capsules (the
-//     capsule and sphere links, exact, in double precision) and a triangle geometry of the box
-//     links. A new posture rewrites the capsules' world segments and the boxes' vertices and
-//     commits this small scene once; the obstacles' BVH is never rebuilt.
+//     build quality, committed once; shared by every member's VisibilityModel.
+//   VisibilityModel: the robot, and which of its links are capsules and which boxes.
+//   VisibilityData: one scene per workspace, DYNAMIC, low build quality, on the shared
+//     scene's device: an instance of the obstacles' scene (identity transform) plus the body:
+//     a user geometry of capsules (the capsule and sphere links, exact, in double precision)
+//     and a triangle geometry of the box links. A new posture rewrites the capsules' world
+//     segments and the boxes' vertices and commits this small scene once; the obstacles' BVH
+//     is never rebuilt.
 // A hit inside the instance carries instID[0] = the instance; a hit on the body does not.
+//
+// Threads: the shared scene is only read after its commit (instancing it and tracing rays
+// through it are reads; Embree's own reference counts are atomic), and an Embree error is
+// kept per thread (Embree reports it in the thread whose call failed), so workspaces are
+// built and used in any number of threads at once.
 #include "manikin/visibility.hpp"
 
 #include <embree3/rtcore.h>
@@ -30,7 +37,6 @@ namespace manikin {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kDeg = 180.0 / pi;
 
 // ---- geometry ----------------------------------------------------------------------------
 
@@ -198,10 +204,23 @@ const std::array<std::array<int, 3>, 12> kBoxTriangles = {{{0, 2, 1}, {1, 2, 3},
                                                            {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
                                                            {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}}};
 
-void error_handler(void* user, RTCError code, const char* message) {
+// The message of this thread's last Embree error: Embree calls the error function in the
+// thread whose API call failed, so a failing thread writes nothing another thread reads.
+thread_local std::string t_embree_error;
+
+void error_handler(void*, RTCError code, const char* message) {
   if (code == RTC_ERROR_NONE) return;
-  auto* last = static_cast<std::string*>(user);
-  *last = message ? message : "unknown Embree error";
+  t_embree_error = message ? message : "unknown Embree error";
+}
+
+// Throws when the last Embree call of this thread on `device` failed (rtcGetDeviceError keeps
+// one code per thread and device, and clears it).
+void check_embree(RTCDevice device, const char* what) {
+  const RTCError code = rtcGetDeviceError(device);
+  if (code == RTC_ERROR_NONE && t_embree_error.empty()) return;
+  std::string message;
+  message.swap(t_embree_error);
+  throw std::runtime_error(std::string("Embree: ") + what + ": " + message);
 }
 
 // ---- sampling ----------------------------------------------------------------------------
@@ -281,36 +300,29 @@ std::vector<Vec3> surface_samples(const Obstacle& o, int count, unsigned seed) {
   return points;
 }
 
-// ---- model -------------------------------------------------------------------------------
+// ---- the shared scene --------------------------------------------------------------------
 
-struct VisibilityModel::Impl {
+struct VisibilityScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;          // the obstacles
-  std::string last_error;
   std::vector<int> geometry_obstacle;  // geometry ID in `scene` -> obstacle index (-1: spheres)
   unsigned sphere_geometry = RTC_INVALID_GEOMETRY_ID;
   CapsuleSet spheres;                // sphere obstacles as zero-length capsules
   std::vector<int> sphere_obstacle;  // primitive -> obstacle index
   long long triangles = 0;
-  std::vector<int> capsule_links;    // body capsule primitive -> link index
-  std::vector<int> box_links;        // body box -> link index
 
-  void check(const char* what) const {
-    if (rtcGetDeviceError(device) != RTC_ERROR_NONE || !last_error.empty())
-      throw std::runtime_error(std::string("Embree: ") + what + ": " + last_error);
-  }
+  void check(const char* what) const { check_embree(device, what); }
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
 };
 
-VisibilityModel::VisibilityModel(Robot robot, Scene scene)
-    : robot_(std::move(robot)), scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
+VisibilityScene::VisibilityScene(Scene scene) : scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.device = rtcNewDevice(nullptr);
   if (!m.device) throw std::runtime_error("Embree: cannot create a device");
-  rtcSetDeviceErrorFunction(m.device, error_handler, &m.last_error);
+  rtcSetDeviceErrorFunction(m.device, error_handler, nullptr);
   m.scene = rtcNewScene(m.device);
   rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
@@ -356,7 +368,36 @@ VisibilityModel::VisibilityModel(Robot robot, Scene scene)
   }
   rtcCommitScene(m.scene);
   m.check("building the obstacles' scene");
+}
 
+VisibilityScene::~VisibilityScene() = default;
+
+int VisibilityScene::obstacle_index(const std::string& name) const {
+  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
+    if (scene_.obstacles[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+long long VisibilityScene::triangle_count() const { return impl_->triangles; }
+
+std::shared_ptr<const VisibilityScene> make_visibility_scene(Scene scene) {
+  return std::make_shared<const VisibilityScene>(std::move(scene));
+}
+
+// ---- model -------------------------------------------------------------------------------
+
+struct VisibilityModel::Impl {
+  std::vector<int> capsule_links;    // body capsule primitive -> link index
+  std::vector<int> box_links;        // body box -> link index
+};
+
+VisibilityModel::VisibilityModel(Robot robot, Scene scene)
+    : VisibilityModel(std::move(robot), make_visibility_scene(std::move(scene))) {}
+
+VisibilityModel::VisibilityModel(Robot robot, std::shared_ptr<const VisibilityScene> scene)
+    : robot_(std::move(robot)), scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
+  if (!scene_) throw std::invalid_argument("VisibilityModel: no scene");
+  Impl& m = *impl_;
   for (size_t l = 0; l < robot_.links.size(); ++l) {
     const LinkShape::Kind k = robot_.links[l].kind;
     if (k == LinkShape::Kind::box) m.box_links.push_back(static_cast<int>(l));
@@ -365,14 +406,6 @@ VisibilityModel::VisibilityModel(Robot robot, Scene scene)
 }
 
 VisibilityModel::~VisibilityModel() = default;
-
-int VisibilityModel::obstacle_index(const std::string& name) const {
-  for (size_t i = 0; i < scene_.obstacles.size(); ++i)
-    if (scene_.obstacles[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
-long long VisibilityModel::triangle_count() const { return impl_->triangles; }
 
 // ---- data --------------------------------------------------------------------------------
 
@@ -396,13 +429,14 @@ VisibilityData::VisibilityData(const VisibilityModel& model)
     : kin(model.robot().model), impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   const VisibilityModel::Impl& m = model.impl();
+  const VisibilityScene::Impl& shared = model.visibility_scene()->impl();
   const Robot& robot = model.robot();
-  d.scene = rtcNewScene(m.device);
+  d.scene = rtcNewScene(shared.device);
   rtcSetSceneFlags(d.scene, RTC_SCENE_FLAG_DYNAMIC | RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(d.scene, RTC_BUILD_QUALITY_LOW);
 
-  RTCGeometry instance = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(instance, m.scene);
+  RTCGeometry instance = rtcNewGeometry(shared.device, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(instance, shared.scene);
   const float identity[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0};  // 3x4, column major
   rtcSetGeometryTransform(instance, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, identity);
   rtcCommitGeometry(instance);
@@ -415,21 +449,21 @@ VisibilityData::VisibilityData(const VisibilityModel& model)
   d.body.capsules.assign(m.capsule_links.size(), Capsule{base, base, 0.0});
   d.body.enabled.assign(m.capsule_links.size(), 1);
   if (!d.body.capsules.empty()) {
-    d.capsule_geometry = new_capsule_geometry(m.device, &d.body);
+    d.capsule_geometry = new_capsule_geometry(shared.device, &d.body);
     rtcSetGeometryBuildQuality(d.capsule_geometry, RTC_BUILD_QUALITY_LOW);
     rtcCommitGeometry(d.capsule_geometry);
     rtcAttachGeometry(d.scene, d.capsule_geometry);
   }
   if (!m.box_links.empty()) {
     const size_t n = m.box_links.size();
-    d.box_geometry = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    d.box_geometry = rtcNewGeometry(shared.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     rtcSetGeometryBuildQuality(d.box_geometry, RTC_BUILD_QUALITY_LOW);
     d.box_vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
         d.box_geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 8 * n));
     auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(d.box_geometry, RTC_BUFFER_TYPE_INDEX, 0,
                                                              RTC_FORMAT_UINT3, 3 * sizeof(unsigned), 12 * n));
     if (!d.box_vertices || !t) {
-      m.check("body box buffers");
+      shared.check("body box buffers");
       throw std::runtime_error("Embree: cannot allocate the body box buffers");
     }
     for (size_t k = 0; k < 8 * n; ++k)
@@ -441,7 +475,7 @@ VisibilityData::VisibilityData(const VisibilityModel& model)
     rtcAttachGeometry(d.scene, d.box_geometry);
   }
   rtcCommitScene(d.scene);
-  m.check("building a workspace's scene");
+  shared.check("building a workspace's scene");
 }
 
 VisibilityData::~VisibilityData() = default;
@@ -533,15 +567,15 @@ void place_body(const VisibilityModel& model, VisibilityData& data, const VecX& 
     rtcCommitGeometry(d.box_geometry);
   }
   rtcCommitScene(d.scene);
-  m.check("committing a posture");
+  model.visibility_scene()->impl().check("committing a posture");
   d.placed_q = q;
   d.placed_capsules = std::move(caps);
   d.placed_boxes = std::move(boxes);
   ++data.commits;
 }
 
-// The angle between two directions in degrees, accurate near 0 and 180 (unlike acos of the dot).
-double angle_deg(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v).norm(), u.dot(v)) * kDeg; }
+// The angle between two directions (rad), accurate near 0 and pi (unlike acos of the dot).
+double angle_rad(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v).norm(), u.dot(v)); }
 
 double percent(long long n, long long total) { return total > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(total) : 0.0; }
 
@@ -553,8 +587,8 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
   if (q.size() != km.num_dof())
     throw std::invalid_argument("visibility: posture has " + std::to_string(q.size()) + " values, the robot " +
                                 std::to_string(km.num_dof()) + " degrees of freedom");
-  if (!(options.optimal_deg >= 0.0 && options.optimal_deg <= options.acceptable_deg && options.acceptable_deg <= 180.0))
-    throw std::invalid_argument("visibility: cones must satisfy 0 <= optimal_deg <= acceptable_deg <= 180");
+  if (!(options.optimal_cone >= 0.0 && options.optimal_cone <= options.acceptable_cone && options.acceptable_cone <= pi))
+    throw std::invalid_argument("visibility: cones must satisfy 0 <= optimal_cone <= acceptable_cone <= pi");
   if (!target.normals.empty() && target.normals.size() != target.points.size())
     throw std::invalid_argument("visibility: target '" + target.name + "' has " + std::to_string(target.normals.size()) +
                                 " normals for " + std::to_string(target.points.size()) + " points");
@@ -563,7 +597,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
 
   place_body(model, data, q, options);
   const VisibilityData::Impl& d = data.impl();
-  const VisibilityModel::Impl& m = model.impl();
+  const VisibilityScene::Impl& m = model.visibility_scene()->impl();
   const Frame& eye_frame = data.kin.frames[static_cast<size_t>(eyes)];
   const Vec3 eye = eye_frame.p;
   const Vec3 gaze = eye_frame.R.col(0).normalized();
@@ -575,7 +609,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
   r.gaze = gaze;
   if (options.per_sample) {
     r.sample_class.reserve(target.points.size());
-    r.sample_angle_deg.reserve(target.points.size());
+    r.sample_angle.reserve(target.points.size());
   }
   long long n_optimal = 0, n_acceptable = 0, n_clear = 0, n_scene = 0, n_body = 0, n_back = 0, n_outside = 0;
   RTCIntersectContext context;
@@ -584,7 +618,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
     const Vec3 v = target.points[i] - eye;
     const double dist = v.norm();
     const Vec3 dir = dist > 0.0 ? Vec3(v / dist) : gaze;
-    const double angle = angle_deg(dir, gaze);
+    const double angle = angle_rad(dir, gaze);
     SampleOcclusion cls = SampleOcclusion::clear;
     if (!options.two_sided && !target.normals.empty() && target.normals[i].dot(dir) >= 0.0) {
       cls = SampleOcclusion::back_face;  // its outward normal does not face the eye
@@ -618,7 +652,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
         }
       }
     }
-    const bool in_optimal = angle <= options.optimal_deg, in_acceptable = angle <= options.acceptable_deg;
+    const bool in_optimal = angle <= options.optimal_cone, in_acceptable = angle <= options.acceptable_cone;
     switch (cls) {
       case SampleOcclusion::clear:
         ++n_clear;
@@ -632,7 +666,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
     n_outside += !in_acceptable;
     if (options.per_sample) {
       r.sample_class.push_back(cls);
-      r.sample_angle_deg.push_back(angle);
+      r.sample_angle.push_back(angle);
     }
   }
   const long long n = r.samples;
@@ -645,7 +679,7 @@ VisibilityResult visibility(const VisibilityModel& model, VisibilityData& data, 
   r.outside_fov_percent = percent(n_outside, n);
   const Vec3 to_centroid = target.centroid - eye;
   r.centroid_distance = to_centroid.norm();
-  r.centroid_angle_deg = r.centroid_distance > 0.0 ? angle_deg(to_centroid, gaze) : 0.0;
+  r.centroid_angle = r.centroid_distance > 0.0 ? angle_rad(to_centroid, gaze) : 0.0;
   return r;
 }
 

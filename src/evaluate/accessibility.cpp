@@ -2,6 +2,7 @@
 #include "manikin/accessibility.hpp"
 
 #include "manikin/anthropometry.hpp"
+#include "manikin/study.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,12 +22,12 @@ std::string joint_set_label(const KinematicModel& model, const std::vector<int>&
 // The motion a solution is compared by: the hand's trace, or for a look the point 1 m along
 // the line of sight.
 std::vector<Vec3> solution_trace(const CollisionModel& world, const PlanResult& r, const Task& t) {
-  if (t.kind != Task::Kind::look) return end_effector_trace(world, r.path, t.frame, 0.01);
+  if (t.kind != Task::Kind::look) return end_effector_trace(world, r.path, t.goal.frame, 0.01);
   std::vector<Vec3> out;
   KinematicData kin(world.kinematics());
   for (const VecX& q : r.path) {
     forward_kinematics(world.kinematics(), kin, q);
-    const Frame& e = kin.frames[static_cast<size_t>(t.frame)];
+    const Frame& e = kin.frames[static_cast<size_t>(t.goal.frame)];
     out.push_back(e.p + e.R.col(0));
   }
   return out;
@@ -39,15 +40,16 @@ std::vector<std::string> default_population() {
 }
 
 AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task, const VecX& start,
-                                           const AccessibilityOptions& options) {
+                                           const AccessibilityOptions& options,
+                                           std::shared_ptr<const SceneGeometry> scene) {
   if (task >= scenario.tasks.size()) throw std::out_of_range("evaluate_accessibility: no such task");
+  if (!scene) scene = make_scene_geometry(scenario.scene);
   AccessibilityResult out;
   const Task& t = scenario.tasks[task];
   // One task, from the given posture, with the scenario's robot and scene.
   Scenario one = scenario;
   one.tasks = {t};
   if (start.size()) one.start = start;
-  CollisionModel world(one.robot, one.scene, one.collision);
   if (t.kind == Task::Kind::hold) {
     AccessSolution h;
     h.strategy = "hold (no motion)";
@@ -68,22 +70,65 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
       std::sort(with.begin(), with.end());
       if (with != t.active_dofs) sets.push_back(with);
     }
-    std::vector<std::vector<Vec3>> representatives;
-    auto run = [&](const std::string& label, Scenario s, const std::string& planner) {
-      CollisionModel w(s.robot, s.scene, s.collision);
-      AccessSolution sol;
-      sol.strategy = label;
-      PlanResult r;
-      try {
-        r = plan_scenario(s, w, planner);
-      } catch (const InputError&) {
-        return;  // a planner that does not take this task (rrtconnect on a look)
+    // The strategies, in their documented order; every one plans in the same collision world
+    // (the member's robot on the shared scene: strategies differ only in planner settings).
+    struct Job {
+      std::string label;
+      Scenario scenario;
+      std::string planner;
+      bool ran = false;
+      PlanResult result;
+    };
+    std::vector<Job> jobs;
+    for (const std::vector<int>& set : sets) {
+      const std::string joints = " [" + joint_set_label(model, set) + "]";
+      Scenario base = one;
+      base.tasks.front().active_dofs = set;
+      for (double f : options.step_factors) {
+        Scenario s = base;
+        s.soo.step = scenario.soo.step * f;
+        std::ostringstream l;
+        l << "soo step x" << f << joints;
+        jobs.push_back({l.str(), s, "soo", false, {}});
       }
+      for (int seed = 1; seed <= options.escape_seeds; ++seed) {
+        Scenario s = base;
+        s.escape.seed = static_cast<unsigned>(seed);
+        jobs.push_back({"soo-auto seed " + std::to_string(seed) + joints, s, "soo-auto", false, {}});
+      }
+      if (t.kind == Task::Kind::reach && t.goal.orientation == OrientationKind::none)
+        for (int seed = 1; seed <= options.rrt_seeds; ++seed) {
+          Scenario s = base;
+          s.interventions.clear();
+          s.rrt.seed = static_cast<unsigned>(seed);
+          jobs.push_back({"rrtconnect seed " + std::to_string(seed) + joints, s, "rrtconnect", false, {}});
+        }
+    }
+    const std::unique_ptr<CollisionModel> world = make_world(one, scene);
+    parallel_for(
+        jobs.size(),
+        [&](size_t j) {
+          Job& job = jobs[j];
+          try {
+            job.result = plan_scenario(job.scenario, *world, job.planner);
+            job.ran = true;
+          } catch (const InputError&) {
+            // a planner that does not take this task (rrtconnect on a look)
+          }
+        },
+        options.threads);
+    // Clustering in strategy order, as a serial run would: the same N whatever the threads.
+    std::vector<std::vector<Vec3>> representatives;
+    for (const Job& job : jobs) {
+      if (!job.ran) continue;
+      const PlanResult& r = job.result;
+      AccessSolution sol;
+      sol.strategy = job.label;
       sol.status = r.status;
       sol.collision_free = r.collision_free;
       sol.final_distance = r.final_distance;
       sol.elapsed_ms = r.elapsed_ms;
-      const std::vector<Vec3> trace = solution_trace(w, r, t);
+      const std::vector<Vec3> trace = solution_trace(*world, r, t);
       sol.path_length = polyline_length(trace);
       if (r.status == PlanStatus::reached && r.collision_free) {
         ++out.reached;
@@ -95,56 +140,20 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
         }
       }
       out.solutions.push_back(sol);
-    };
-    for (const std::vector<int>& set : sets) {
-      const std::string joints = " [" + joint_set_label(model, set) + "]";
-      Scenario base = one;
-      base.tasks.front().active_dofs = set;
-      for (double f : options.step_factors) {
-        Scenario s = base;
-        s.soo.step = scenario.soo.step * f;
-        std::ostringstream l;
-        l << "soo step x" << f << joints;
-        run(l.str(), s, "soo");
-      }
-      for (int seed = 1; seed <= options.escape_seeds; ++seed) {
-        Scenario s = base;
-        s.escape.seed = static_cast<unsigned>(seed);
-        run("soo-auto seed " + std::to_string(seed) + joints, s, "soo-auto");
-      }
-      if (t.kind == Task::Kind::reach && t.orientation == OrientationKind::none)
-        for (int seed = 1; seed <= options.rrt_seeds; ++seed) {
-          Scenario s = base;
-          s.interventions.clear();
-          s.rrt.seed = static_cast<unsigned>(seed);
-          run("rrtconnect seed " + std::to_string(seed) + joints, s, "rrtconnect");
-        }
     }
     out.distinct = static_cast<int>(representatives.size());
   }
 
   // Who reaches at all: each member with the scenario's planner, then with soo-auto.
   int reaching = 0;
-  for (const std::string& who : options.members) {
+  for (const MemberPlan& p : plan_population(one, options.members, scene, options.threads)) {
     MemberAccess m;
-    m.member = who;
-    Scenario s = scenario_for_member(one, who);
-    m.stature = member_from_description(who).stature;
-    CollisionModel w(s.robot, s.scene, s.collision);
-    CollisionData d(w);
-    if (in_collision(w, d, s.start)) {
-      m.planner = "none (the start posture collides for this member)";
-      out.members.push_back(m);
-      continue;
-    }
-    std::vector<std::string> planners = {s.planner};
-    if (s.planner == "soo") planners.push_back("soo-auto");
-    for (const std::string& planner : planners) {
-      const PlanResult r = plan_scenario(s, w, planner);
-      m.planner = planner;
-      m.final_distance = r.final_distance;
-      m.reached = r.status == PlanStatus::reached && r.collision_free;
-      if (m.reached) break;
+    m.member = p.member;
+    m.stature = p.stature;
+    m.planner = p.planner;
+    if (!p.start_collides) {
+      m.final_distance = p.plan.final_distance;
+      m.reached = p.reached();
     }
     reaching += m.reached;
     out.members.push_back(m);

@@ -4,12 +4,14 @@
 #include "manikin/anthropometry.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/render.hpp"
-#include "manikin/result.hpp"
+#include "manikin/study.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace manikin {
@@ -56,7 +58,7 @@ Timeline build_timeline(const Scenario& s, const CollisionModel& world, const Pl
   };
   const VecX zero = VecX::Zero(model.num_dof());
   push(0.0, q_last, zero, zero, 0, s.tasks.empty() ? 0.0 : (s.tasks.front().kind == Task::Kind::hold ? s.tasks.front().load : 0.0),
-       s.tasks.empty() ? model.end_effector() : s.tasks.front().frame);
+       s.tasks.empty() ? model.end_effector() : s.tasks.front().goal.frame);
   KinematicData kin(model);
   for (size_t i = 0; i < s.tasks.size(); ++i) {
     const Task& t = s.tasks[i];
@@ -67,7 +69,7 @@ Timeline build_timeline(const Scenario& s, const CollisionModel& world, const Pl
       continue;
     }
     const TaskOutcome& o = plan.tasks[i];
-    const int frame = t.frame >= 0 ? t.frame : model.end_effector();
+    const int frame = goal_frame(model, t.goal.frame);
     if (t.kind == Task::Kind::hold) {
       const int n = std::max(1, static_cast<int>(std::ceil(t.duration / dt)));
       for (int k = 1; k <= n; ++k) push(t0 + t.duration * k / n, q_last, zero, zero, static_cast<int>(i), t.load, frame);
@@ -172,51 +174,54 @@ std::string nearest_obstacle(const Scene& scene, const Vec3& p) {
   return best;
 }
 
-MemberReport evaluate_member(const Scenario& s, const std::string& label) {
-  MemberReport r;
+// ---- the stages of a member's evaluation ------------------------------------------------
+// evaluate_member runs them in this order; each reads what the earlier ones wrote into the
+// MemberReport. Warnings are appended in stage order.
+
+// Who is evaluated: the manikin's stature and mass, the names of the degrees of freedom.
+void describe_member(const Scenario& s, const std::string& label, MemberReport& r) {
   r.member = label;
-  const EvaluationSpec& spec = s.evaluation;
   const KinematicModel& model = s.robot.model;
-  const bool is_manikin = s.manikin.has_value();
-  if (is_manikin) {
+  if (s.manikin) {
     const Member m = member_from_description(s.manikin->member);
     r.stature = m.stature;
     r.mass = m.weight;
   }
   for (int k = 0; k < model.num_dof(); ++k) r.joints.push_back(model.joint(model.frame_of_dof(k)).name);
+}
 
-  CollisionModel world(s.robot, s.scene, s.collision);
-  {
-    CollisionData d(world);
-    if (in_collision(world, d, s.start)) {
-      r.warnings.push_back("the start posture collides for this member: nothing planned");
-      return r;
-    }
-  }
+bool start_collides(const Scenario& s, const CollisionModel& world) {
+  CollisionData d(world);
+  return in_collision(world, d, s.start);
+}
+
+// The plan of the task sequence (the scenario's planner) and its picture.
+void plan_and_picture(const Scenario& s, const std::string& label, const CollisionModel& world, MemberReport& r) {
   r.plan = plan_scenario(s, world);
-  {
-    SvgOptions so;
-    so.title = s.name + " (" + label + ", " + r.plan.planner + ")";
-    so.targets = scenario_targets(s, world, r.plan);
-    r.picture_svg = render_svg(world, make_problem(s, world, first_reach_task(s)), r.plan, so);
-  }
+  SvgOptions so;
+  so.title = s.name + " (" + label + ", " + r.plan.planner + ")";
+  so.targets = scenario_targets(s, world, r.plan);
+  r.picture_svg = render_svg(world, make_problem(s, world, first_reach_task(s)), r.plan, so);
+}
 
-  std::vector<TaskMotion> motions;
-  r.timeline = build_timeline(s, world, r.plan, motions);
-  const Timeline& tl = r.timeline;
-
-  // Joint torques along the timeline: MuJoCo's inverse dynamics with the hand load.
-  PhysicsModel phys(s.robot, s.scene);
-  PhysicsData pdata(phys);
-  r.torque.reserve(tl.time.size());
+// Joint torques along the timeline: MuJoCo's inverse dynamics with the hand load.
+std::vector<VecX> joint_torques(const PhysicsModel& phys, PhysicsData& pdata, const Timeline& tl) {
+  std::vector<VecX> torque;
+  torque.reserve(tl.time.size());
   for (size_t k = 0; k < tl.time.size(); ++k) {
     HandLoad load;
     load.frame = tl.load_frame[k];
     load.force = Vec3(0, 0, -tl.load[k]);
-    r.torque.push_back(inverse_dynamics(phys, pdata, tl.q[k], tl.qd[k], tl.qdd[k], load));
+    torque.push_back(inverse_dynamics(phys, pdata, tl.q[k], tl.qd[k], tl.qdd[k], load));
   }
+  return torque;
+}
 
-  // The physical replay of each motion (the following hold simulated too).
+// The physical replay of each motion (the following hold simulated too): the largest tracking
+// errors over the motions, every contact and MuJoCo warning.
+ReplayResult replay_motions(const Scenario& s, const PhysicsModel& phys, PhysicsData& pdata,
+                            const std::vector<TaskMotion>& motions) {
+  ReplayResult summary;
   for (size_t m = 0; m < motions.size(); ++m) {
     ReplayOptions ro;
     ro.load = motions[m].load;
@@ -225,195 +230,256 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label) {
     if (next < static_cast<int>(s.tasks.size()) && s.tasks[static_cast<size_t>(next)].kind == Task::Kind::hold)
       ro.hold = std::min(2.0, s.tasks[static_cast<size_t>(next)].duration);
     const ReplayResult rr = replay(phys, pdata, motions[m].trajectory, ro);
-    r.replay_summary.steps += rr.steps;
-    r.replay_summary.max_joint_error = std::max(r.replay_summary.max_joint_error, rr.max_joint_error);
-    r.replay_summary.rms_joint_error = std::max(r.replay_summary.rms_joint_error, rr.rms_joint_error);
-    r.replay_summary.max_hand_error = std::max(r.replay_summary.max_hand_error, rr.max_hand_error);
-    r.replay_summary.rms_hand_error = std::max(r.replay_summary.rms_hand_error, rr.rms_hand_error);
-    for (const ReplayContact& c : rr.contacts) r.replay_summary.contacts.push_back(c);
-    for (const std::string& w : rr.warnings) r.replay_summary.warnings.push_back(w);
+    summary.steps += rr.steps;
+    summary.max_joint_error = std::max(summary.max_joint_error, rr.max_joint_error);
+    summary.rms_joint_error = std::max(summary.rms_joint_error, rr.rms_joint_error);
+    summary.max_hand_error = std::max(summary.max_hand_error, rr.max_hand_error);
+    summary.rms_hand_error = std::max(summary.rms_hand_error, rr.rms_hand_error);
+    for (const ReplayContact& c : rr.contacts) summary.contacts.push_back(c);
+    for (const std::string& w : rr.warnings) summary.warnings.push_back(w);
   }
+  return summary;
+}
 
-  // Fatigue: one channel per loaded joint action.
-  if (is_manikin) {
-    const Member member = member_from_description(s.manikin->member);
-    std::vector<FatigueChannel> channels;
-    LoadHistory history;
-    history.time = tl.time;
-    for (const Channel& c : manikin_channels(model)) {
-      std::vector<double> load(tl.time.size());
-      double peak = 0.0;
-      for (size_t k = 0; k < tl.time.size(); ++k) {
-        const double tau = r.torque[k][c.dof];
-        load[k] = c.positive ? std::max(tau, 0.0) : std::max(-tau, 0.0);
-        peak = std::max(peak, load[k]);
-      }
-      if (peak < 0.05) continue;  // N m: not loaded
-      ChannelReport rep;
-      rep.action = c.name;
-      rep.peak_load = peak;
-      FatigueChannel fc;
-      fc.name = c.name;
-      const std::string plain = joint_action_name(c.action);
-      double mvc = 0.0;
-      for (const auto& [key, value] : spec.mvc)
-        if (key == plain || key == c.name) {
-          mvc = value;
-          rep.mvc_source = "the scenario (evaluation.fatigue.mvc." + key + ")";
-        }
-      if (mvc <= 0.0) {
-        const MvcValue v = default_mvc(c.action, member);
-        mvc = v.torque;
-        rep.mvc_source = v.source;
-      }
-      if (mvc <= 0.0) {
-        r.warnings.push_back("no MVC for " + c.name + " (peak load " + fmt(peak) + " N m): give evaluation.fatigue.mvc." +
-                             plain + "; it is left out of the fatigue figures");
-        continue;
-      }
-      const FatigueChannel defaults = relative_channel(joint_group_name(joint_group_of(c.action)));
-      fc.ma = defaults.ma;
-      fc.tcc = defaults.tcc;
-      // the scenario's parameters, by joint group or by joint action (the action wins)
-      const std::string group = joint_group_name(joint_group_of(c.action));
-      const auto apply = [&](const std::vector<std::pair<std::string, double>>& given, double& into) {
-        for (const auto& [key, value] : given)
-          if (key == group) into = value;
-        for (const auto& [key, value] : given)
-          if (key == plain || key == c.name) into = value;
-      };
-      apply(spec.ma_k, fc.ma.k);
-      apply(spec.ma_R, fc.ma.R);
-      apply(spec.tcc_F, fc.tcc.F);
-      apply(spec.tcc_R, fc.tcc.R);
-      fc.mvc = mvc;
-      fc.rest_fraction = spec.rest_fraction;
-      rep.mvc = mvc;
-      rep.ma_k = fc.ma.k;
-      rep.peak_relative = peak / mvc;
-      if (peak > mvc) r.warnings.push_back(c.name + " needs " + fmt(peak) + " N m, more than its MVC " + fmt(mvc) + " N m");
-      channels.push_back(fc);
-      history.load.push_back(std::move(load));
-      r.channels.push_back(rep);
-    }
-    if (!channels.empty()) {
-      FatigueOptions fo;
-      fo.model = fatigue_model_from_string(spec.fatigue_model);
-      fo.interpolation = LoadInterpolation::linear;
-      // simulate_fatigue needs loads within MVC: cap them, the warning above says so.
-      for (size_t c = 0; c < channels.size(); ++c)
-        for (double& v : history.load[c]) v = std::min(v, channels[c].mvc);
-      r.fatigue = simulate_fatigue(channels, history, fo);
-      for (size_t c = 0; c < channels.size(); ++c) {
-        r.channels[c].endurance = r.fatigue.channels[c].endurance;
-        double mn = 100.0;
-        for (double v : r.fatigue.channels[c].remaining) mn = std::min(mn, 100.0 * v);
-        r.channels[c].min_remaining = mn;
-      }
-    }
-
-    // RULA over the timeline.
-    RulaTask rt;
-    double max_load = 0.0, longest_hold = 0.0;
-    for (const Task& t : s.tasks) {
-      max_load = std::max(max_load, t.load);
-      if (t.kind == Task::Kind::hold) longest_hold = std::max(longest_hold, t.duration);
-    }
-    rt.load_kg = max_load / kGravity;
-    rt.pattern = longest_hold > 0.0 ? RulaLoadPattern::static_load : RulaLoadPattern::intermittent;
-    rt.static_posture = longest_hold > 60.0;
-    rt.sitting_well_supported = s.stance == "sitting";
-    r.rula = rula_profile(model, tl.q, tl.time, rt);
+// The load (N m) a joint action carries at each sample: the part of its DOF's torque in the
+// action's direction.
+std::vector<double> action_load(const Channel& c, const std::vector<VecX>& torque) {
+  std::vector<double> load(torque.size());
+  for (size_t k = 0; k < torque.size(); ++k) {
+    const double tau = torque[k][c.dof];
+    load[k] = c.positive ? std::max(tau, 0.0) : std::max(-tau, 0.0);
   }
+  return load;
+}
 
-  // Visibility: the component of each look (or the scenario's), per frame and at the end.
-  VisibilityModel vis(s.robot, s.scene);
-  VisibilityData vdata(vis);
-  VisibilityOptions vo;
-  vo.optimal_deg = spec.optimal_cone * 180.0 / pi;
-  vo.acceptable_deg = spec.acceptable_cone * 180.0 / pi;
-  vo.samples = spec.visibility_samples;
-  std::string component = spec.visibility_component;
+// A loaded joint action as a fatigue channel: its MVC (the scenario's, else default_mvc), the
+// joint group's model parameters, then the scenario's by group, then by action (the action
+// wins). Fills the channel's report; without an MVC, warns and gives nothing.
+std::optional<FatigueChannel> loaded_channel(const Channel& c, const EvaluationSpec& spec, const Member& member,
+                                             double peak, ChannelReport& rep, std::vector<std::string>& warnings) {
+  rep.action = c.name;
+  rep.peak_load = peak;
+  FatigueChannel fc;
+  fc.name = c.name;
+  const std::string plain = joint_action_name(c.action);
+  double mvc = 0.0;
+  for (const auto& [key, value] : spec.mvc)
+    if (key == plain || key == c.name) {
+      mvc = value;
+      rep.mvc_source = "the scenario (evaluation.fatigue.mvc." + key + ")";
+    }
+  if (mvc <= 0.0) {
+    const MvcValue v = default_mvc(c.action, member);
+    mvc = v.torque;
+    rep.mvc_source = v.source;
+  }
+  if (mvc <= 0.0) {
+    warnings.push_back("no MVC for " + c.name + " (peak load " + fmt(peak) + " N m): give evaluation.fatigue.mvc." +
+                       plain + "; it is left out of the fatigue figures");
+    return std::nullopt;
+  }
+  const FatigueChannel defaults = relative_channel(joint_group_name(joint_group_of(c.action)));
+  fc.ma = defaults.ma;
+  fc.tcc = defaults.tcc;
+  const std::string group = joint_group_name(joint_group_of(c.action));
+  const auto apply = [&](const std::vector<std::pair<std::string, double>>& given, double& into) {
+    for (const auto& [key, value] : given)
+      if (key == group) into = value;
+    for (const auto& [key, value] : given)
+      if (key == plain || key == c.name) into = value;
+  };
+  apply(spec.ma_k, fc.ma.k);
+  apply(spec.ma_R, fc.ma.R);
+  apply(spec.tcc_F, fc.tcc.F);
+  apply(spec.tcc_R, fc.tcc.R);
+  fc.mvc = mvc;
+  fc.rest_fraction = spec.rest_fraction;
+  rep.mvc = mvc;
+  rep.ma_k = fc.ma.k;
+  rep.peak_relative = peak / mvc;
+  if (peak > mvc) warnings.push_back(c.name + " needs " + fmt(peak) + " N m, more than its MVC " + fmt(mvc) + " N m");
+  return fc;
+}
+
+// Fatigue: one channel per loaded joint action, simulated over the timeline's torques.
+void fatigue_channels(const Scenario& s, const Member& member, MemberReport& r) {
+  const EvaluationSpec& spec = s.evaluation;
+  const Timeline& tl = r.timeline;
+  std::vector<FatigueChannel> channels;
+  LoadHistory history;
+  history.time = tl.time;
+  for (const Channel& c : manikin_channels(s.robot.model)) {
+    std::vector<double> load = action_load(c, r.torque);
+    double peak = 0.0;
+    for (double v : load) peak = std::max(peak, v);
+    if (peak < 0.05) continue;  // N m: not loaded
+    ChannelReport rep;
+    const std::optional<FatigueChannel> fc = loaded_channel(c, spec, member, peak, rep, r.warnings);
+    if (!fc) continue;
+    channels.push_back(*fc);
+    history.load.push_back(std::move(load));
+    r.channels.push_back(rep);
+  }
+  if (channels.empty()) return;
+  FatigueOptions fo;
+  fo.model = fatigue_model_from_string(spec.fatigue_model);
+  fo.interpolation = LoadInterpolation::linear;
+  // simulate_fatigue needs loads within MVC: cap them, the warning above says so.
+  for (size_t c = 0; c < channels.size(); ++c)
+    for (double& v : history.load[c]) v = std::min(v, channels[c].mvc);
+  r.fatigue = simulate_fatigue(channels, history, fo);
+  for (size_t c = 0; c < channels.size(); ++c) {
+    r.channels[c].endurance = r.fatigue.channels[c].endurance;
+    double mn = 100.0;
+    for (double v : r.fatigue.channels[c].remaining) mn = std::min(mn, 100.0 * v);
+    r.channels[c].min_remaining = mn;
+  }
+}
+
+// RULA over the timeline: the load score from the heaviest task load, muscle use from the
+// longest hold.
+RulaProfile rula_over_timeline(const Scenario& s, const Timeline& tl) {
+  RulaTask rt;
+  double max_load = 0.0, longest_hold = 0.0;
+  for (const Task& t : s.tasks) {
+    max_load = std::max(max_load, t.load);
+    if (t.kind == Task::Kind::hold) longest_hold = std::max(longest_hold, t.duration);
+  }
+  rt.load_kg = max_load / kGravity;
+  rt.pattern = longest_hold > 0.0 ? RulaLoadPattern::static_load : RulaLoadPattern::intermittent;
+  rt.static_posture = longest_hold > 60.0;
+  rt.sitting_well_supported = s.stance == "sitting";
+  return rula_profile(s.robot.model, tl.q, tl.time, rt);
+}
+
+// The component whose visibility is measured: the scenario's, else the obstacle nearest to the
+// first look's target; "" when there is none.
+std::string visibility_component(const Scenario& s) {
+  std::string component = s.evaluation.visibility_component;
   if (component.empty())
     for (const Task& t : s.tasks)
       if (t.kind == Task::Kind::look) {
-        component = nearest_obstacle(s.scene, t.target);
+        component = nearest_obstacle(s.scene, t.goal.target);
         break;
       }
-  const bool has_eyes = model.frame_index("eyes") >= 0;
-  std::optional<VisibilityTarget> vtarget;
-  if (!component.empty() && has_eyes) {
-    vtarget = target_from_obstacle(vis, component, vo.samples, vo.seed);
-    const size_t stride = std::max<size_t>(1, tl.time.size() / 150);
-    for (size_t k = 0; k < tl.time.size(); k += stride) {
-      const VisibilityResult v = visibility(vis, vdata, tl.q[k], *vtarget, vo);
-      r.visibility_time.push_back(tl.time[k]);
-      r.visibility_optimal.push_back(v.optimal_percent);
-      r.visibility_acceptable.push_back(v.acceptable_percent);
-    }
-  }
+  return component;
+}
 
-  // Per task: outcome, visibility at the working posture, hold endurance, accessibility.
+// What measures a member's view of the component: the member's model on the design's shared
+// visibility scene, this evaluation's workspace, the options (the scenario's cones, in rad)
+// and the component's samples.
+struct MemberVisibility {
+  MemberVisibility(const Scenario& s, std::shared_ptr<const VisibilityScene> scene, std::string name)
+      : model(s.robot, std::move(scene)), data(model), component(std::move(name)) {
+    options.optimal_cone = s.evaluation.optimal_cone;
+    options.acceptable_cone = s.evaluation.acceptable_cone;
+    options.samples = s.evaluation.visibility_samples;
+    target = target_from_obstacle(model, component, options.samples, options.seed);
+  }
+  VisibilityModel model;
+  VisibilityData data;
+  VisibilityOptions options;
+  std::string component;
+  VisibilityTarget target;
+};
+
+// Null when nothing is measured: no component, or a robot without eyes.
+std::unique_ptr<MemberVisibility> member_visibility(const Scenario& s, const std::shared_ptr<const VisibilityScene>& scene) {
+  const std::string component = visibility_component(s);
+  const bool has_eyes = s.robot.model.frame_index("eyes") >= 0;
+  if (component.empty() || !has_eyes) return nullptr;
+  return std::make_unique<MemberVisibility>(s, scene, component);
+}
+
+// Visibility per frame of the timeline (up to about 150 frames).
+void visibility_over_timeline(MemberVisibility& v, const Timeline& tl, MemberReport& r) {
+  const size_t stride = std::max<size_t>(1, tl.time.size() / 150);
+  for (size_t k = 0; k < tl.time.size(); k += stride) {
+    const VisibilityResult res = visibility(v.model, v.data, tl.q[k], v.target, v.options);
+    r.visibility_time.push_back(tl.time[k]);
+    r.visibility_optimal.push_back(res.optimal_percent);
+    r.visibility_acceptable.push_back(res.acceptable_percent);
+  }
+}
+
+AccessibilityOptions accessibility_options(const EvaluationSpec& spec) {
   AccessibilityOptions ao;
   ao.step_factors = spec.step_factors;
   ao.escape_seeds = spec.escape_seeds;
   ao.rrt_seeds = spec.rrt_seeds;
   ao.distinct_distance = spec.distinct_distance;
-  for (size_t i = 0; i < s.tasks.size(); ++i) {
-    const Task& t = s.tasks[i];
-    TaskReport tr;
-    tr.name = t.name;
-    tr.kind = to_string(t.kind);
-    const TaskOutcome* o = i < r.plan.tasks.size() ? &r.plan.tasks[i] : nullptr;
-    tr.attempted = o && o->attempted;
-    tr.reached = tr.attempted && o->status == PlanStatus::reached;
-    if (o) {
-      tr.final_distance = o->final_distance;
-      tr.final_angle = o->final_angle;
-    }
-    tr.start = i < tl.task_start.size() ? tl.task_start[i] : 0.0;
-    tr.end = i < tl.task_end.size() ? tl.task_end[i] : tr.start;
-    const VecX& q_end = tr.attempted ? r.plan.path[static_cast<size_t>(o->last_waypoint)] : s.start;
-    const VecX& q_begin = o ? r.plan.path[static_cast<size_t>(std::max(0, o->first_waypoint))] : s.start;
-    if (vtarget && (t.kind == Task::Kind::look || !spec.visibility_component.empty()) && tr.attempted) {
-      const VisibilityResult v = visibility(vis, vdata, q_end, *vtarget, vo);
-      tr.visibility_optimal = v.optimal_percent;
-      tr.visibility_acceptable = v.acceptable_percent;
-      tr.visibility_component = component;
-    }
-    if (t.kind == Task::Kind::hold && tr.attempted && is_manikin) {
-      // Ma's MET of each loaded channel at the held posture's static torques.
-      const VecX tau = gravity_torques(phys, pdata, q_end, HandLoad{t.frame, Vec3::Zero(), Vec3(0, 0, -t.load), 0.0});
-      for (const ChannelReport& c : r.channels) {
-        for (const Channel& ch : manikin_channels(model)) {
-          if (ch.name != c.action) continue;
-          const double load = ch.positive ? std::max(tau[ch.dof], 0.0) : std::max(-tau[ch.dof], 0.0);
-          const double f = std::min(load / c.mvc, 1.0);
-          if (f <= 0.0) continue;
-          const double met = ma_endurance_time(f, c.ma_k);
-          if (met < tr.hold_endurance) {
-            tr.hold_endurance = met;
-            tr.hold_limiting = c.action;
-          }
-        }
+  return ao;
+}
+
+// A hold's predicted endurance: Ma's MET of each loaded channel at the held posture's static
+// torques; the smallest, and which channel gives it.
+void hold_endurance(const Task& t, const VecX& q_end, const MemberReport& r, const KinematicModel& model,
+                    const PhysicsModel& phys, PhysicsData& pdata, TaskReport& tr) {
+  const VecX tau = gravity_torques(phys, pdata, q_end, HandLoad{t.goal.frame, Vec3::Zero(), Vec3(0, 0, -t.load), 0.0});
+  for (const ChannelReport& c : r.channels) {
+    for (const Channel& ch : manikin_channels(model)) {
+      if (ch.name != c.action) continue;
+      const double load = ch.positive ? std::max(tau[ch.dof], 0.0) : std::max(-tau[ch.dof], 0.0);
+      const double f = std::min(load / c.mvc, 1.0);
+      if (f <= 0.0) continue;
+      const double met = ma_endurance_time(f, c.ma_k);
+      if (met < tr.hold_endurance) {
+        tr.hold_endurance = met;
+        tr.hold_limiting = c.action;
       }
-      if (tr.hold_endurance < t.duration)
-        r.warnings.push_back("task '" + t.name + "': the hold of " + fmt(t.duration) + " s exceeds the predicted endurance " +
-                             fmt(tr.hold_endurance) + " s of " + tr.hold_limiting);
     }
-    // Accessibility from the task's start posture (the population share: see evaluate()).
-    ao.members.clear();
-    tr.access = evaluate_accessibility(s, i, q_begin, ao);
-    if (!r.rula.grand.empty())
-      for (size_t k = 0; k < tl.time.size(); ++k)
-        if (tl.task[k] == static_cast<int>(i)) tr.rula_max = std::max(tr.rula_max, r.rula.grand[k]);
-    if (!tr.reached)
-      r.warnings.push_back("task '" + t.name + "' " + (tr.attempted ? "not reached (" + to_string(o->status) + ")" : "not attempted"));
-    if (t.kind == Task::Kind::look && tr.visibility_optimal >= 0.0 && tr.visibility_optimal < 50.0)
-      r.warnings.push_back("task '" + t.name + "': only " + fmt(tr.visibility_optimal) + " % of " + component +
-                           " is in the optimal cone at the working posture");
-    r.tasks.push_back(std::move(tr));
   }
+}
+
+// Task i: its outcome, visibility at the working posture, hold endurance, accessibility from
+// its start posture, RULA maximum, and its warnings (appended to r.warnings).
+TaskReport task_report(const Scenario& s, size_t i, MemberReport& r, MemberVisibility* vis, const PhysicsModel& phys,
+                       PhysicsData& pdata, AccessibilityOptions& ao, const std::shared_ptr<const SceneGeometry>& scene) {
+  const EvaluationSpec& spec = s.evaluation;
+  const Timeline& tl = r.timeline;
+  const Task& t = s.tasks[i];
+  TaskReport tr;
+  tr.name = t.name;
+  tr.kind = to_string(t.kind);
+  const TaskOutcome* o = i < r.plan.tasks.size() ? &r.plan.tasks[i] : nullptr;
+  tr.attempted = o && o->attempted;
+  tr.reached = tr.attempted && o->status == PlanStatus::reached;
+  if (o) {
+    tr.final_distance = o->final_distance;
+    tr.final_angle = o->final_angle;
+  }
+  tr.start = i < tl.task_start.size() ? tl.task_start[i] : 0.0;
+  tr.end = i < tl.task_end.size() ? tl.task_end[i] : tr.start;
+  const VecX& q_end = tr.attempted ? r.plan.path[static_cast<size_t>(o->last_waypoint)] : s.start;
+  const VecX& q_begin = o ? r.plan.path[static_cast<size_t>(std::max(0, o->first_waypoint))] : s.start;
+  if (vis && (t.kind == Task::Kind::look || !spec.visibility_component.empty()) && tr.attempted) {
+    const VisibilityResult v = visibility(vis->model, vis->data, q_end, vis->target, vis->options);
+    tr.visibility_optimal = v.optimal_percent;
+    tr.visibility_acceptable = v.acceptable_percent;
+    tr.visibility_component = vis->component;
+  }
+  if (t.kind == Task::Kind::hold && tr.attempted && s.manikin) {
+    hold_endurance(t, q_end, r, s.robot.model, phys, pdata, tr);
+    if (tr.hold_endurance < t.duration)
+      r.warnings.push_back("task '" + t.name + "': the hold of " + fmt(t.duration) + " s exceeds the predicted endurance " +
+                           fmt(tr.hold_endurance) + " s of " + tr.hold_limiting);
+  }
+  // Accessibility from the task's start posture (the population share: see evaluate()).
+  ao.members.clear();
+  tr.access = evaluate_accessibility(s, i, q_begin, ao, scene);
+  if (!r.rula.grand.empty())
+    for (size_t k = 0; k < tl.time.size(); ++k)
+      if (tl.task[k] == static_cast<int>(i)) tr.rula_max = std::max(tr.rula_max, r.rula.grand[k]);
+  if (!tr.reached)
+    r.warnings.push_back("task '" + t.name + "' " + (tr.attempted ? "not reached (" + to_string(o->status) + ")" : "not attempted"));
+  if (t.kind == Task::Kind::look && tr.visibility_optimal >= 0.0 && tr.visibility_optimal < 50.0)
+    r.warnings.push_back("task '" + t.name + "': only " + fmt(tr.visibility_optimal) + " % of " + tr.visibility_component +
+                         " is in the optimal cone at the working posture");
+  return tr;
+}
+
+// The member's own warnings after the tasks': RULA, remaining force, contacts in the replay.
+void member_warnings(MemberReport& r) {
   if (r.rula.max_action_level >= 3)
     r.warnings.push_back("RULA grand score " + std::to_string(r.rula.max_grand) + " (action level " +
                          std::to_string(r.rula.max_action_level) + ": " + rula_action_text(r.rula.max_action_level) +
@@ -425,6 +491,42 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label) {
     if (c.with_scene)
       r.warnings.push_back("replay: " + c.robot_geom + " touches " + c.other_geom + " (" + fmt(c.max_penetration * 1000.0) +
                            " mm) from t = " + fmt(c.first_time) + " s");
+}
+
+// One member, stage by stage, on the design's shared scene geometry (collision) and visibility
+// scene. Runs in parallel with the other members: it writes only its own report and workspaces.
+MemberReport evaluate_member(const Scenario& s, const std::string& label, const std::shared_ptr<const SceneGeometry>& scene,
+                             const std::shared_ptr<const VisibilityScene>& visibility_scene) {
+  MemberReport r;
+  describe_member(s, label, r);
+  const std::unique_ptr<CollisionModel> world_ptr = make_world(s, scene);
+  const CollisionModel& world = *world_ptr;
+  if (start_collides(s, world)) {
+    r.warnings.push_back("the start posture collides for this member: nothing planned");
+    return r;
+  }
+  plan_and_picture(s, label, world, r);
+
+  std::vector<TaskMotion> motions;
+  r.timeline = build_timeline(s, world, r.plan, motions);
+
+  PhysicsModel phys(s.robot, s.scene);
+  PhysicsData pdata(phys);
+  r.torque = joint_torques(phys, pdata, r.timeline);
+  r.replay_summary = replay_motions(s, phys, pdata, motions);
+
+  if (s.manikin) {
+    fatigue_channels(s, member_from_description(s.manikin->member), r);
+    r.rula = rula_over_timeline(s, r.timeline);
+  }
+
+  // Visibility: the component of each look (or the scenario's), per frame and at the end.
+  const std::unique_ptr<MemberVisibility> vis = member_visibility(s, visibility_scene);
+  if (vis) visibility_over_timeline(*vis, r.timeline, r);
+
+  AccessibilityOptions ao = accessibility_options(s.evaluation);
+  for (size_t i = 0; i < s.tasks.size(); ++i) r.tasks.push_back(task_report(s, i, r, vis.get(), phys, pdata, ao, scene));
+  member_warnings(r);
   return r;
 }
 
@@ -441,42 +543,39 @@ Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& me
   if (members.empty()) members.push_back(scenario.manikin ? scenario.manikin->member : std::string());
   if (!scenario.manikin && (members.size() > 1 || !members.front().empty()))
     throw InputError(scenario.file, 0, 0, "members can be evaluated only with the manikin (robot.preset: manikin)");
-  for (size_t m = 0; m < members.size(); ++m) {
+  // The scene's collision geometry once, for every member, strategy and thread; its
+  // visibility geometry (Embree) once, for every member.
+  const std::shared_ptr<const SceneGeometry> scene = make_scene_geometry(scenario.scene);
+  const std::shared_ptr<const VisibilityScene> visibility_scene = make_visibility_scene(scenario.scene);
+  const std::vector<std::string> population =
+      scenario.evaluation.population.empty() ? default_population() : scenario.evaluation.population;
+  // The members' evaluations and the population's plans, side by side (each parallel inside
+  // too); every result lands in its own slot, so the order is the serial one.
+  e.members.resize(members.size());
+  std::vector<MemberPlan> plans;
+  parallel_for(members.size() + (scenario.manikin ? 1 : 0), [&](size_t m) {
+    if (m == members.size()) {
+      plans = plan_population(scenario, population, scene);
+      return;
+    }
     const Scenario s = members[m].empty() ? scenario : scenario_for_member(scenario, members[m]);
-    MemberReport r = evaluate_member(s, members[m].empty() ? s.robot.name : members[m]);
-    e.members.push_back(std::move(r));
-  }
+    e.members[m] = evaluate_member(s, members[m].empty() ? s.robot.name : members[m], scene, visibility_scene);
+  });
   // Who in the population gets there at all: the whole sequence planned for each member, from
   // the scenario's start, with its planner and then (if that was plain SOO and fell short)
   // with the automatic escape; a task counts as reached by a member when that member's plan
   // reaches it.
   if (scenario.manikin) {
-    const std::vector<std::string> population =
-        scenario.evaluation.population.empty() ? default_population() : scenario.evaluation.population;
     std::vector<std::vector<MemberAccess>> per_task(scenario.tasks.size());
-    for (const std::string& who : population) {
-      const Scenario s = scenario_for_member(scenario, who);
-      CollisionModel w(s.robot, s.scene, s.collision);
-      CollisionData d(w);
-      PlanResult best;
-      std::string planner = "none (the start posture collides for this member)";
-      if (!in_collision(w, d, s.start)) {
-        std::vector<std::string> planners = {s.planner};
-        if (s.planner == "soo") planners.push_back("soo-auto");
-        for (const std::string& p : planners) {
-          best = plan_scenario(s, w, p);
-          planner = p;
-          if (best.status == PlanStatus::reached && best.collision_free) break;
-        }
-      }
+    for (const MemberPlan& p : plans) {
       for (size_t i = 0; i < scenario.tasks.size(); ++i) {
         MemberAccess a;
-        a.member = who;
-        a.stature = s.robot.model.num_frames() ? member_from_description(who).stature : 0.0;
-        a.planner = planner;
-        if (i < best.tasks.size()) {
-          a.reached = best.tasks[i].attempted && best.tasks[i].status == PlanStatus::reached && best.collision_free;
-          a.final_distance = best.tasks[i].final_distance;
+        a.member = p.member;
+        a.stature = p.stature;
+        a.planner = p.planner;
+        if (i < p.plan.tasks.size()) {
+          a.reached = p.plan.tasks[i].attempted && p.plan.tasks[i].status == PlanStatus::reached && p.plan.collision_free;
+          a.final_distance = p.plan.tasks[i].final_distance;
         }
         per_task[i].push_back(a);
       }

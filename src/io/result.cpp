@@ -80,7 +80,7 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
                       {"distance", s.distance},
                       {"repeat_of", s.repeat_of >= 0 ? nlohmann::json(s.repeat_of) : nlohmann::json(nullptr)},
                       {"step", s.step},
-                      {"intervention", s.intervention},
+                      {"intervention", to_string(s.intervention)},
                       {"source", s.source},
                       {"effect", s.effect},
                       {"applied", s.applied}});
@@ -104,15 +104,15 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
     tj["name"] = t.name;
     tj["kind"] = to_string(t.kind);
     if (t.kind != Task::Kind::hold) {
-      tj["target"] = to_json(t.target);
+      tj["target"] = to_json(t.goal.target);
       if (!t.target_name.empty()) tj["target_name"] = t.target_name;
     }
-    tj["frame"] = t.frame >= 0 ? nlohmann::json(model.joint(t.frame).name) : nlohmann::json(nullptr);
-    if (t.kind == Task::Kind::reach) tj["tolerance"] = t.tolerance;
-    if (t.kind == Task::Kind::look || t.orientation != OrientationKind::none) tj["angle_tolerance"] = t.angle_tolerance;
-    if (t.kind == Task::Kind::reach && t.orientation != OrientationKind::none) {
-      tj["orientation"] = t.orientation == OrientationKind::rotation ? "rotation" : "axis";
-      tj["orientation_weight"] = t.orientation_weight;
+    tj["frame"] = t.goal.frame >= 0 ? nlohmann::json(model.joint(t.goal.frame).name) : nlohmann::json(nullptr);
+    if (t.kind == Task::Kind::reach) tj["tolerance"] = t.goal.tolerance;
+    if (t.kind == Task::Kind::look || t.goal.orientation != OrientationKind::none) tj["angle_tolerance"] = t.goal.angle_tolerance;
+    if (t.kind == Task::Kind::reach && t.goal.orientation != OrientationKind::none) {
+      tj["orientation"] = t.goal.orientation == OrientationKind::rotation ? "rotation" : "axis";
+      tj["orientation_weight"] = t.goal.orientation_weight;
     }
     nlohmann::json active = nlohmann::json::array();
     for (int k : t.active_dofs) active.push_back(model.joint(model.frame_of_dof(k)).name);
@@ -135,32 +135,6 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
   }
   j["tasks"] = tasks;
   return j;
-}
-
-std::vector<SvgTarget> scenario_targets(const Scenario& scenario, const CollisionModel& world, const PlanResult& result) {
-  std::vector<SvgTarget> out;
-  const KinematicModel& model = world.kinematics();
-  KinematicData kin(model);
-  const int eyes = model.frame_index("eyes");
-  for (size_t i = 0; i < scenario.tasks.size(); ++i) {
-    const Task& t = scenario.tasks[i];
-    if (t.kind == Task::Kind::hold) continue;
-    SvgTarget st;
-    st.point = t.target;
-    st.tolerance = t.kind == Task::Kind::reach ? t.tolerance : 0.0;
-    if (scenario.tasks.size() > 1) st.label = std::to_string(i + 1) + " " + t.name;
-    if (t.kind == Task::Kind::look) {
-      st.gaze = true;
-      // the line of sight from where the eyes are at the end of the look (or at the start)
-      const int w = i < result.tasks.size() ? result.tasks[i].last_waypoint : 0;
-      const VecX& q = result.path.empty() ? scenario.start
-                                          : result.path[static_cast<size_t>(std::clamp<int>(w, 0, static_cast<int>(result.path.size()) - 1))];
-      forward_kinematics(model, kin, q);
-      st.eyes = kin.frames[static_cast<size_t>(t.frame >= 0 ? t.frame : std::max(eyes, 0))].p;
-    }
-    out.push_back(st);
-  }
-  return out;
 }
 
 namespace {
@@ -288,6 +262,7 @@ int exit_status(PlanStatus status) {
     case PlanStatus::reached: return 0;
     case PlanStatus::stalled: return 3;
     case PlanStatus::limit: return 4;
+    case PlanStatus::cancelled: return 5;
   }
   return 1;
 }

@@ -4,7 +4,9 @@
 // joints), start, target, obstacles, planner, interventions. Every map's keys are checked
 // against the keys it may hold; every value against the shape it must have. Errors are
 // InputError "file:line:col: error: ...", with 1-based positions from yaml-cpp's marks.
-#include "manikin/scenario.hpp"
+#include "manikin/scenario_file.hpp"
+#include "manikin/study.hpp"
+#include "manikin/text.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/mesh_file.hpp"
 
@@ -32,64 +34,7 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string join(const std::vector<std::string>& words, const std::string& sep = ", ") {
-  std::string out;
-  for (size_t i = 0; i < words.size(); ++i) out += (i ? sep : "") + words[i];
-  return out;
-}
-
-// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
-size_t edit_distance(const std::string& a, const std::string& b) {
-  const size_t n = a.size(), m = b.size();
-  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
-  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (size_t i = 1; i <= n; ++i)
-    for (size_t j = 1; j <= m; ++j) {
-      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[n][m];
-}
-
-std::string lowercase(std::string s) {
-  for (char& c : s)
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  return s;
-}
-
-// The candidate closest to `word`, if it is close enough to be a plausible typo.
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
-  if (word.size() > 64) return std::nullopt;
-  std::optional<std::string> best;
-  size_t best_d = std::numeric_limits<size_t>::max();
-  const std::string w = lowercase(word);
-  for (const std::string& c : candidates) {
-    const size_t d = edit_distance(w, lowercase(c));
-    const size_t limit = c.size() >= 8 ? 3 : 2;
-    if (d <= limit && d < c.size() && d < best_d) {
-      best = c;
-      best_d = d;
-    }
-  }
-  return best;
-}
-
-std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
-  if (auto c = closest(word, candidates)) return " (did you mean '" + *c + "'?)";
-  return " (expected one of: " + join(candidates) + ")";
-}
-
-std::string shorten(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (out.size() >= 40) return out + "...";
-    out += (c == '\n' || c == '\t' || c == '\r') ? ' ' : c;
-  }
-  return out;
-}
+std::string join(const std::vector<std::string>& words, const std::string& sep = ", ") { return join_words(words, sep); }
 
 // A whole string as a finite number (an optional leading '+' allowed).
 bool parse_number(std::string_view s, double& out) {
@@ -399,7 +344,7 @@ const std::vector<std::string> kTopKeys = {"name",      "description", "units", 
                                            "tolerance", "obstacles",   "planner", "interventions",
                                            "evaluation"};
 const std::vector<std::string> kPresets = {"scara3r", "arm3dof", "mdh", "manikin"};
-const std::vector<std::string> kPlanners = {"soo", "soo-auto", "rrtconnect"};
+const std::vector<std::string>& kPlanners = planner_names();
 
 void read_units(Context& ctx, const Map& top) {
   auto u = top.find("units");
@@ -961,6 +906,7 @@ Task read_task(const Context& ctx, const YAML::Node& n, size_t i, const Scenario
   Task t;
   const std::string kind = given.front();
   t.kind = kind == "reach" ? Task::Kind::reach : kind == "look" ? Task::Kind::look : Task::Kind::hold;
+  if (t.kind == Task::Kind::look) t.goal.kind = GoalKind::look;
   if (t.kind == Task::Kind::reach)
     m.allow({"reach", "name", "hand", "frame", "tolerance", "orientation", "active", "duration", "load", "mass"},
             " for a reach task");
@@ -981,10 +927,10 @@ Task read_task(const Context& ctx, const YAML::Node& n, size_t i, const Scenario
       if (!nt)
         ctx.fail(tv, "unknown target '" + shorten(tv.Scalar()) + "' in '" + path + "'" +
                          (names.empty() ? std::string(" (the scenario has no 'targets')") : suggestion(tv.Scalar(), names)));
-      t.target = nt->position;
+      t.goal.target = nt->position;
       t.target_name = nt->name;
     } else {
-      t.target = ctx.point(tv, path + "." + kind);
+      t.goal.target = ctx.point(tv, path + "." + kind);
     }
   }
   t.name = kind + (t.target_name.empty() ? std::string() : " " + t.target_name);
@@ -1006,58 +952,58 @@ Task read_task(const Context& ctx, const YAML::Node& n, size_t i, const Scenario
     t.hand = ctx.choice(*v, "hand", {"right", "left"});
   }
   if (t.kind == Task::Kind::look) {
-    if (auto v = m.find("frame")) t.frame = frame_named(*v, path + ".frame");
-    else if ((t.frame = model.frame_index("eyes")) < 0)
+    if (auto v = m.find("frame")) t.goal.frame = frame_named(*v, path + ".frame");
+    else if ((t.goal.frame = model.frame_index("eyes")) < 0)
       ctx.fail(n, "a look task needs an eyes frame: this robot has no frame 'eyes', give '" + path + ".frame'");
   } else if (auto v = m.find("frame")) {
     if (m.has("hand")) ctx.fail(*v, "give either 'hand' or 'frame' in '" + path + "'");
-    t.frame = frame_named(*v, path + ".frame");
+    t.goal.frame = frame_named(*v, path + ".frame");
   } else {
-    t.frame = manikin ? model.frame_index(t.hand == "left" ? "l_hand" : "r_hand") : model.end_effector();
+    t.goal.frame = manikin ? model.frame_index(t.hand == "left" ? "l_hand" : "r_hand") : model.end_effector();
   }
 
   if (t.kind == Task::Kind::reach) {
-    t.tolerance = s.tolerance;
-    if (auto v = m.find("tolerance")) t.tolerance = ctx.positive_length(*v, path + ".tolerance");
-    t.angle_tolerance = 15.0 * pi / 180.0;
+    t.goal.tolerance = s.tolerance;
+    if (auto v = m.find("tolerance")) t.goal.tolerance = ctx.positive_length(*v, path + ".tolerance");
+    t.goal.angle_tolerance = 15.0 * pi / 180.0;
     if (nt && nt->has_rotation) {
-      t.orientation = OrientationKind::rotation;
-      t.rotation = nt->rotation;
+      t.goal.orientation = OrientationKind::rotation;
+      t.goal.rotation = nt->rotation;
     }
     if (auto o = m.find("orientation")) {
       const std::string op = path + ".orientation";
       if (o->IsScalar() && o->Scalar() == "none") {
-        t.orientation = OrientationKind::none;
+        t.goal.orientation = OrientationKind::none;
       } else {
         Map om(ctx, *o, op, "a map (rotation or axis + direction, tolerance, weight) or 'none'");
         om.allow({"rotation", "axis", "direction", "tolerance", "weight"});
         if (om.has("rotation") && om.has("axis")) ctx.fail(*om.find("axis"), "give either 'rotation' or 'axis' in '" + op + "'");
         if (auto r = om.find("rotation")) {
-          t.orientation = OrientationKind::rotation;
-          t.rotation = ctx.rotation(*r, op + ".rotation");
+          t.goal.orientation = OrientationKind::rotation;
+          t.goal.rotation = ctx.rotation(*r, op + ".rotation");
         } else if (auto ax = om.find("axis")) {
           const std::vector<std::string> axes = {"x", "y", "z", "-x", "-y", "-z"};
           const std::string a = ctx.choice(*ax, "axis", axes);
           const int idx = a.back() - 'x';
-          t.axis = Vec3::Unit(idx) * (a.front() == '-' ? -1.0 : 1.0);
+          t.goal.axis = Vec3::Unit(idx) * (a.front() == '-' ? -1.0 : 1.0);
           const YAML::Node dn = om.require("direction");
           const Vec3 d = ctx.point(dn, op + ".direction");
           if (!(d.norm() > 1e-12)) ctx.fail(dn, "'" + op + ".direction' must not be zero");
-          t.direction = d.normalized();
-          t.orientation = OrientationKind::axis;
-        } else if (t.orientation == OrientationKind::none) {
+          t.goal.direction = d.normalized();
+          t.goal.orientation = OrientationKind::axis;
+        } else if (t.goal.orientation == OrientationKind::none) {
           ctx.fail(*o, "'" + op + "' needs 'rotation' or 'axis' (the target '" + t.target_name + "' has no rotation)");
         }
-        if (auto v = om.find("tolerance")) t.angle_tolerance = ctx.angle(*v, op + ".tolerance");
-        if (!(t.angle_tolerance > 0.0)) ctx.fail(*om.find("tolerance"), "'" + op + ".tolerance' must be positive");
-        if (auto v = om.find("weight")) t.orientation_weight = ctx.positive_length(*v, op + ".weight");
+        if (auto v = om.find("tolerance")) t.goal.angle_tolerance = ctx.angle(*v, op + ".tolerance");
+        if (!(t.goal.angle_tolerance > 0.0)) ctx.fail(*om.find("tolerance"), "'" + op + ".tolerance' must be positive");
+        if (auto v = om.find("weight")) t.goal.orientation_weight = ctx.positive_length(*v, op + ".weight");
       }
     }
   } else if (t.kind == Task::Kind::look) {
-    t.angle_tolerance = 5.0 * pi / 180.0;
+    t.goal.angle_tolerance = 5.0 * pi / 180.0;
     if (auto v = m.find("tolerance")) {
-      t.angle_tolerance = ctx.angle(*v, path + ".tolerance");
-      if (!(t.angle_tolerance > 0.0)) ctx.fail(*v, "'" + path + ".tolerance' must be positive");
+      t.goal.angle_tolerance = ctx.angle(*v, path + ".tolerance");
+      if (!(t.goal.angle_tolerance > 0.0)) ctx.fail(*v, "'" + path + ".tolerance' must be positive");
     }
   }
 
@@ -1248,9 +1194,9 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
     Task t;
     t.kind = Task::Kind::reach;
     t.name = "reach";
-    t.target = ctx.point(*target, "target");
-    t.tolerance = s.tolerance;
-    t.frame = model.end_effector();
+    t.goal.target = ctx.point(*target, "target");
+    t.goal.tolerance = s.tolerance;
+    t.goal.frame = model.end_effector();
     t.active_dofs = s.soo.active_dofs;
     s.tasks.push_back(t);
   } else {
@@ -1259,14 +1205,14 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
   }
   for (const Task& t : s.tasks)
     if (t.kind == Task::Kind::reach) {
-      s.target = t.target;
-      s.tolerance = t.tolerance;
+      s.target = t.goal.target;
+      s.tolerance = t.goal.tolerance;
       break;
     }
   if (s.tasks.front().kind != Task::Kind::reach && std::none_of(s.tasks.begin(), s.tasks.end(), [](const Task& t) {
         return t.kind == Task::Kind::reach;
       }))
-    s.target = s.tasks.front().target;
+    s.target = s.tasks.front().goal.target;
 
   if (auto iv = top.find("interventions"); iv && !iv->IsNull()) {
     const auto items = ctx.list(*iv, "interventions", "interventions", 0, std::numeric_limits<size_t>::max());
@@ -1365,171 +1311,6 @@ void check_scenario_world(const Scenario& scenario, const CollisionModel& world)
     throw InputError(scenario.file, scenario.start_location.line, scenario.start_location.column,
                      "the start posture collides with the scene" +
                          std::string(world.options().self_collision ? " or with the robot itself" : ""));
-}
-
-std::string to_string(Task::Kind k) {
-  switch (k) {
-    case Task::Kind::reach: return "reach";
-    case Task::Kind::look: return "look";
-    case Task::Kind::hold: return "hold";
-  }
-  return "?";
-}
-
-Scenario scenario_for_member(const Scenario& scenario, const std::string& member) {
-  if (!scenario.manikin) throw InputError(scenario.file, 0, 0, "the scenario's robot is not the manikin: no member to change");
-  Scenario s = scenario;
-  s.manikin->member = member;
-  s.robot = make_manikin(member_from_description(member));
-  place_manikin(s.robot, s.manikin->position, s.manikin->facing, s.stance == "sitting", s.manikin->seat_height);
-  s.robot.neutral = manikin_posture(s.robot.model, s.stance);
-  // The same joint values (and so the same start posture) for the new body; every frame index
-  // of the tasks stays valid (the tree is the same).
-  for (int k = 0; k < s.start.size(); ++k)
-    s.start[k] = std::clamp(s.start[k], s.robot.model.lower_limits()[k], s.robot.model.upper_limits()[k]);
-  return s;
-}
-
-size_t first_reach_task(const Scenario& scenario) {
-  for (size_t i = 0; i < scenario.tasks.size(); ++i)
-    if (scenario.tasks[i].kind == Task::Kind::reach) return i;
-  return 0;
-}
-
-PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world, size_t task, const VecX& start) {
-  if (task >= scenario.tasks.size()) throw std::out_of_range("make_problem: no such task");
-  const Task& t = scenario.tasks[task];
-  PlanProblem problem;
-  problem.world = &world;
-  problem.start = start.size() ? start : scenario.start;
-  problem.target = t.target;
-  problem.tolerance = t.tolerance;
-  problem.end_effector = t.frame;
-  problem.goal = t.kind == Task::Kind::look ? GoalKind::look : GoalKind::reach;
-  problem.orientation = t.kind == Task::Kind::reach ? t.orientation : OrientationKind::none;
-  problem.target_rotation = t.rotation;
-  problem.axis = t.axis;
-  problem.direction = t.direction;
-  problem.angle_tolerance = t.angle_tolerance;
-  problem.orientation_weight = t.orientation_weight;
-  return problem;
-}
-
-namespace {
-
-// Stall numbers of a sequence count over all its tasks, so that "on_stall: 3" in a script
-// means the third stall of the scenario whichever task it falls in.
-class OffsetAdvisor : public Advisor {
- public:
-  OffsetAdvisor(Advisor& inner, int offset) : inner_(inner), offset_(offset) {}
-  std::string name() const override { return inner_.name(); }
-  Intervention advise(const StallContext& stall) override {
-    StallContext s = stall;
-    s.stall_index += offset_;
-    return inner_.advise(s);
-  }
-
- private:
-  Advisor& inner_;
-  int offset_;
-};
-
-}  // namespace
-
-PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
-  const std::string name = planner.empty() ? scenario.planner : planner;
-  if (std::find(kPlanners.begin(), kPlanners.end(), name) == kPlanners.end())
-    throw InputError("unknown planner '" + shorten(name) + "'" + suggestion(name, kPlanners));
-  for (const Task& t : scenario.tasks) {
-    if (name == "rrtconnect" && (t.kind == Task::Kind::look || t.orientation != OrientationKind::none))
-      throw InputError(scenario.file, 0, 0,
-                       "planner 'rrtconnect' plans to positions only: task '" + t.name +
-                           "' is a look or has an orientation; use soo or soo-auto");
-  }
-
-  // One advisor for the whole sequence (the script's stall numbers run over all tasks; the
-  // escape advisor keeps its own count of calls for its seeds).
-  ChainAdvisor chain;
-  if (!scenario.interventions.empty()) chain.add(std::make_unique<ScriptedAdvisor>(scenario.interventions));
-  if (name == "soo-auto") chain.add(std::make_unique<EscapeAdvisor>(scenario.escape));
-
-  PlanResult joined;
-  joined.planner = name;
-  joined.status = PlanStatus::reached;
-  joined.collision_free = true;
-  joined.path.push_back(scenario.start);
-  VecX q = scenario.start;
-  bool failed = false;
-  for (size_t i = 0; i < scenario.tasks.size(); ++i) {
-    const Task& t = scenario.tasks[i];
-    TaskOutcome out;
-    out.name = t.name;
-    out.kind = to_string(t.kind);
-    out.duration = t.duration;
-    out.load = t.load;
-    out.planner = t.kind == Task::Kind::hold ? "none" : name;
-    out.first_waypoint = out.last_waypoint = static_cast<int>(joined.path.size()) - 1;
-    out.first_stall = static_cast<int>(joined.stalls.size());
-    if (failed) {
-      out.attempted = false;
-      out.status = PlanStatus::stalled;
-      joined.tasks.push_back(out);
-      continue;
-    }
-    if (t.kind == Task::Kind::hold) {
-      // Holding keeps the posture: nothing to plan; its load and duration are for evaluation.
-      out.status = PlanStatus::reached;
-      joined.tasks.push_back(out);
-      continue;
-    }
-    const PlanProblem problem = make_problem(scenario, world, i, q);
-    PlanResult r;
-    if (name == "rrtconnect") {
-      RrtOptions rrt = scenario.rrt;
-      rrt.active_dofs = t.active_dofs;  // the task's joints, as for SOO (empty: all)
-      r = plan_rrtconnect(problem, rrt);
-    } else {
-      SooOptions opt = scenario.soo;
-      opt.active_dofs = t.active_dofs;
-      OffsetAdvisor advisor(chain, static_cast<int>(joined.stalls.size()));
-      r = plan_soo(problem, opt, chain.empty() ? nullptr : &advisor);
-    }
-    out.status = r.status;
-    out.iterations = r.iterations;
-    out.final_distance = r.final_distance;
-    out.final_angle = r.final_angle;
-    out.elapsed_ms = r.elapsed_ms;
-    out.stalls = static_cast<int>(r.stalls.size());
-    joined.path.insert(joined.path.end(), r.path.begin() + (r.path.empty() ? 0 : 1), r.path.end());
-    joined.stalls.insert(joined.stalls.end(), r.stalls.begin(), r.stalls.end());
-    out.last_waypoint = static_cast<int>(joined.path.size()) - 1;
-    joined.iterations += r.iterations;
-    joined.elapsed_ms += r.elapsed_ms;
-    joined.verify_ms += r.verify_ms;
-    joined.posture_checks += r.posture_checks;
-    joined.step = r.step;
-    joined.final_distance = r.final_distance;
-    joined.final_angle = r.final_angle;
-    joined.collision_free = joined.collision_free && r.collision_free;
-    if (!r.path.empty()) q = r.path.back();
-    if (r.status != PlanStatus::reached) {
-      joined.status = r.status;
-      failed = true;
-    }
-    joined.tasks.push_back(out);
-  }
-  // The joined trace, in the frame of the first reach (the pictures' end effector).
-  KinematicData kin(world.kinematics());
-  joined.end_effector.clear();
-  const PlanProblem first = make_problem(scenario, world, first_reach_task(scenario));
-  for (const VecX& p : joined.path) joined.end_effector.push_back(end_effector_frame(first, kin, p).p);
-  if (scenario.tasks.size() == 1 && scenario.tasks.front().kind != Task::Kind::hold) {
-    // one task: its own verification stands (identical path)
-  } else {
-    CollisionData data(world);
-    joined.collision_free = path_is_free(world, data, joined.path);
-  }
-  return joined;
 }
 
 }  // namespace manikin

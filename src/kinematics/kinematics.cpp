@@ -55,6 +55,18 @@ int KinematicModel::frame_index(const std::string& name) const {
   return -1;
 }
 
+int KinematicModel::dof_index(const std::string& name) const {
+  const int f = frame_index(name);
+  return f < 0 ? -1 : frame_dof_[f];
+}
+
+std::vector<std::string> KinematicModel::dof_names() const {
+  std::vector<std::string> out;
+  out.reserve(dof_frame_.size());
+  for (int f : dof_frame_) out.push_back(joints_[f].name);
+  return out;
+}
+
 bool KinematicModel::within_limits(const VecX& q) const {
   if (q.size() != num_dof()) return false;
   for (int k = 0; k < num_dof(); ++k)

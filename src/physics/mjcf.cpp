@@ -1,8 +1,6 @@
 // The MJCF writer (MuJoCo 2.2): robot bodies, joints, inertials, geoms and sites; the scene as
 // static geoms of the world body. Plain text: this file needs no MuJoCo header.
 #include "manikin/physics.hpp"
-#include "manikin/result.hpp"
-#include "manikin/scenario.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -522,41 +520,6 @@ std::vector<std::pair<std::string, std::string>> mjcf_mesh_files(const Scene& sc
     files.emplace_back(mesh_file_name(names.obstacle_meshes[i]), binary_stl(v, f));
   }
   return files;
-}
-
-MjcfOptions mjcf_export_options(const Scenario& scenario) {
-  MjcfOptions o;
-  o.model_name = scenario.name;
-  o.integrator = "implicit";
-  o.actuators = true;
-  o.joint_damping = 2.0;
-  o.mesh_files = true;
-  if (scenario.start.size() == scenario.robot.model.num_dof()) o.keyframe = scenario.start;
-  return o;
-}
-
-std::string write_mjcf_files(const Scenario& scenario, const std::string& out_dir) {
-  return write_mjcf_files(scenario, out_dir, mjcf_export_options(scenario));
-}
-
-std::string write_mjcf_files(const Scenario& scenario, const std::string& out_dir, const MjcfOptions& options) {
-  namespace fs = std::filesystem;
-  const fs::path dir(out_dir.empty() ? "." : out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the folder " + dir.string() + ": " + ec.message());
-  const std::string xml = make_mjcf(scenario.robot, scenario.scene, options);
-  if (options.mesh_files) {
-    const auto files = mjcf_mesh_files(scenario.scene, options);
-    if (!files.empty()) {
-      fs::create_directories(dir / "meshes", ec);
-      if (ec) throw std::runtime_error("cannot create the folder " + (dir / "meshes").string() + ": " + ec.message());
-    }
-    for (const auto& [name, bytes] : files) write_file_atomic((dir / name).string(), bytes);
-  }
-  const std::string path = (dir / "model.xml").string();
-  write_file_atomic(path, xml);
-  return path;
 }
 
 }  // namespace manikin

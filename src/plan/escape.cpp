@@ -25,7 +25,7 @@
 // before subsets existed, so seeds give the same answers.
 //
 // OMPL's console output is turned down to warnings once per process.
-#include "manikin/plan.hpp"
+#include "manikin/advisor.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -76,11 +76,6 @@ void init_ompl_once(unsigned seed) {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
     ompl::RNG::setSeed(derived_seed(seed, 0x0badc0deu));
   });
-}
-
-int resolve_frame(const KinematicModel& model, int frame) {
-  if (frame >= 0) return frame;
-  return model.end_effector() >= 0 ? model.end_effector() : model.num_frames() - 1;
 }
 
 // Joint limits usable for sampling: non-finite limits become +/- pi (revolute) or
@@ -254,7 +249,7 @@ struct RrtRun {
 // `start`, which the goals share.
 RrtRun run_rrtconnect(const CollisionModel& world, const VecX& start, const std::vector<VecX>& goals,
                       const std::vector<int>& dofs, double solve_s, bool simplify, bool full_simplify,
-                      double simplify_s, unsigned seed) {
+                      double simplify_s, unsigned seed, const StopCondition& stop) {
   init_ompl_once(seed);
   const KinematicModel& model = world.kinematics();
   const int m = static_cast<int>(dofs.size());
@@ -307,7 +302,12 @@ RrtRun run_rrtconnect(const CollisionModel& world, const VecX& start, const std:
 
   RrtRun run;
   const auto t0 = Clock::now();
-  run.status = planner->solve(ob::timedPlannerTerminationCondition(std::max(solve_s, 1e-3)));
+  // OMPL's timed condition as before, or the caller's stop condition (a cancel, a deadline).
+  const ob::PlannerTerminationCondition timed = ob::timedPlannerTerminationCondition(std::max(solve_s, 1e-3));
+  const ob::PlannerTerminationCondition ptc =
+      stop.never() ? timed
+                   : ob::plannerOrTerminationCondition(timed, ob::PlannerTerminationCondition([&stop] { return stop(); }));
+  run.status = planner->solve(ptc);
   run.solve_ms = ms_since(t0);
   run.tree_states = planner->tree_states();
   run.exact = run.status == ob::PlannerStatus::EXACT_SOLUTION;
@@ -318,8 +318,11 @@ RrtRun run_rrtconnect(const CollisionModel& world, const VecX& start, const std:
     if (simplify && path.getStateCount() > 2) {
       const auto t1 = Clock::now();
       SeededSimplifier simplifier(si, derived_seed(seed, 0x165667b1u));
+      const ob::PlannerTerminationCondition simplify_timed = ob::timedPlannerTerminationCondition(std::max(simplify_s, 1e-3));
       const ob::PlannerTerminationCondition ptc =
-          ob::timedPlannerTerminationCondition(std::max(simplify_s, 1e-3));
+          stop.never() ? simplify_timed
+                       : ob::plannerOrTerminationCondition(simplify_timed,
+                                                           ob::PlannerTerminationCondition([&stop] { return stop(); }));
       if (full_simplify) {
         // OMPL's own schedule (vertex reduction, shortcutting, collapsing close vertices,
         // until no improvement or time is up): the shortest paths, at some cost.
@@ -355,7 +358,7 @@ StallRecord note_record(int iteration, const VecX& posture, double distance, con
   r.kind = StallKind::no_valid_candidate;
   r.posture = posture;
   r.distance = distance;
-  r.intervention = "none";
+  r.intervention = Intervention::Kind::none;
   r.source = source;
   r.effect = note;
   r.applied = false;
@@ -371,7 +374,7 @@ std::string format_ms(double ms) {
 double distance_to_target(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
   const KinematicModel& model = problem.world->kinematics();
   forward_kinematics(model, kin, q);
-  return (kin.frames[resolve_frame(model, problem.end_effector)].p - problem.target).norm();
+  return (kin.frames[goal_frame(model, problem.goal.frame)].p - problem.goal.target).norm();
 }
 
 }  // namespace
@@ -385,7 +388,7 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
   const CollisionModel& world = *problem.world;
   const KinematicModel& model = world.kinematics();
   const int n = model.num_dof();
-  const int frame = resolve_frame(model, problem.end_effector);
+  const int frame = goal_frame(model, problem.goal.frame);
   const std::vector<int> dofs = active_joints(active_dofs, n);
   const bool subset = static_cast<int>(dofs.size()) < n;
   if (subset && problem.start.size() != n)
@@ -399,15 +402,15 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   IkOptions ik;
-  ik.tolerance = std::max(1e-7, 0.25 * problem.tolerance);
+  ik.tolerance = std::max(1e-7, 0.25 * problem.goal.tolerance);
   ik.max_iterations = 200;
   // A reach with a whole rotation asks IK for it; one with an axis keeps the IK solutions
   // whose axis happens to lie within the tolerance (goal_error below decides for both).
   const Mat3* rotation = nullptr;
-  if (problem.orientation == OrientationKind::rotation) {
+  if (problem.goal.orientation == OrientationKind::rotation) {
     ik.orientation = true;
-    ik.orientation_weight = problem.orientation_weight;
-    rotation = &problem.target_rotation;
+    ik.orientation_weight = problem.goal.orientation_weight;
+    rotation = &problem.goal.rotation;
   }
   // The inactive joints stay at the start posture; IK seeds and moves only the active ones.
   VecX q0 = subset ? problem.start : VecX(n);
@@ -425,9 +428,9 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
     } else {
       for (int d : dofs) q0[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
     }
-    const IkResult r = solve_ik(model, kin, frame, problem.target, q0, ik, rotation, &dofs);
+    const IkResult r = solve_ik(model, kin, frame, problem.goal.target, q0, ik, rotation, &dofs);
     if (!r.converged || !model.within_limits(r.q)) continue;
-    if (problem.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)
+    if (problem.goal.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)
       continue;
     // solve_ik clamps every joint into its limits first: a start outside them would move one.
     if (subset && !inactive_unchanged(r.q, problem.start, dofs)) continue;
@@ -440,7 +443,7 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
 
 // ---- RRT-Connect as a planner ------------------------------------------------------------
 
-PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options) {
+PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options, const StopCondition& stop) {
   const auto t0 = Clock::now();
   PlanResult result;
   result.planner = "rrtconnect";
@@ -464,7 +467,7 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
 
   if (!model.within_limits(problem.start) || in_collision(world, cd, problem.start))
     return give_up(PlanStatus::stalled, "start posture collides or is outside the joint limits", 0);
-  if (problem.goal == GoalKind::look)
+  if (problem.goal.kind == GoalKind::look)
     return give_up(PlanStatus::stalled, "RRT-Connect plans towards a position; a look has none", 0);
 
   const std::vector<int> dofs = active_joints(options.active_dofs, model.num_dof());
@@ -475,11 +478,11 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
                    "no collision-free inverse-kinematics solution at the target", 0);
 
   const RrtRun run = run_rrtconnect(world, problem.start, goals, dofs, options.time_limit, options.simplify,
-                                    /*full_simplify=*/true, options.time_limit, options.seed);
+                                    /*full_simplify=*/true, options.time_limit, options.seed, stop);
   result.iterations = static_cast<int>(run.tree_states);
   if (!run.exact) {
     if (!run.path.empty()) result.path = run.path;  // approximate: as far as the start tree got
-    return give_up(PlanStatus::limit,
+    return give_up(stop.cancelled() ? PlanStatus::cancelled : PlanStatus::limit,
                    "RRT-Connect found no path in " + format_ms(run.solve_ms) + " (" +
                        run.status.asString() + ")",
                    run.posture_checks);
@@ -489,7 +492,7 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
   // As plan_soo: planning time (goal sampling, solving, simplifying), not the dense re-check.
   result.elapsed_ms = ms_since(t0);
   finish_result(problem, result);
-  result.status = result.final_distance <= problem.tolerance ? PlanStatus::reached : PlanStatus::stalled;
+  result.status = result.final_distance <= problem.goal.tolerance ? PlanStatus::reached : PlanStatus::stalled;
   return result;
 }
 
@@ -508,7 +511,7 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     return none;
   }
   const PlanProblem& problem = *stall.problem;
-  if (problem.goal == GoalKind::look) {
+  if (problem.goal.kind == GoalKind::look) {
     none.note = "the escape plans towards a position; a look has none";
     return none;
   }
@@ -543,7 +546,7 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     if (radius <= 0.0) return out;
     VecX lo, hi;
     sampling_limits(model, lo, hi);
-    const int frame = resolve_frame(model, problem.end_effector);
+    const int frame = goal_frame(model, problem.goal.frame);
     KinematicData kin(model);
     std::mt19937 rng(static_cast<std::uint32_t>(derived_seed(seed, 0x3c6ef372u)));
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -554,12 +557,12 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     VecX q = stall.posture;  // the inactive joints keep these values
     const int max_attempts = 600;
     for (int a = 0; a < max_attempts && static_cast<int>(out.size()) < options_.goal_samples; ++a) {
-      if (ms_since(t0) / 1000.0 > deadline_s) break;
+      if (ms_since(t0) / 1000.0 > deadline_s || (stall.stop && (*stall.stop)())) break;
       for (int d : dofs) q[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
       if (a % 2 == 1) {
         Vec3 dir(gauss(rng), gauss(rng), gauss(rng));
         if (dir.norm() > 0.0) dir.normalize();
-        const Vec3 point = problem.target + dir * radius * std::cbrt(unit(rng));
+        const Vec3 point = problem.goal.target + dir * radius * std::cbrt(unit(rng));
         q = solve_ik(model, kin, frame, point, q, ik, nullptr, &dofs).q;
       }
       if (distance_to_target(problem, kin, q) >= radius) continue;
@@ -591,7 +594,8 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     }
     const double left = std::max(remaining_s(), 0.1 * budget_s);
     const RrtRun run = run_rrtconnect(world, stall.posture, goals, dofs, 0.8 * left, /*simplify=*/true,
-                                      /*full_simplify=*/false, 0.2 * left, seed);
+                                      /*full_simplify=*/false, 0.2 * left, seed,
+                                      stall.stop ? *stall.stop : StopCondition{});
     if (!run.exact || run.path.size() < 2) {
       tried += (tried.empty() ? "" : "; ") + std::string("RRT-Connect to ") +
                std::to_string(goals.size()) + " " + kind + " failed (" + run.status.asString() + ")";

@@ -1,5 +1,9 @@
-// The design paper's single objective optimisation (SOO) and its modified form with
-// interventions on a stall.
+// The design paper's single objective optimisation (SOO) as a resumable planner: from posture
+// q try q +/- dq, drop the candidates whose motion collides, keep the one closest to the goal;
+// a posture that comes back is the paper's local minimum, and the planner stops to ask for
+// help. SooPlanner holds everything a run needs between calls (posture, step, lattice of
+// visited postures, guide points, partial result); plan_soo is the loop over it with a
+// blocking advisor.
 #include "manikin/plan.hpp"
 
 #include <algorithm>
@@ -13,20 +17,20 @@
 
 namespace manikin {
 
-std::string to_string(PlanStatus s) {
+std::string to_string(SooState s) {
   switch (s) {
-    case PlanStatus::reached: return "reached";
-    case PlanStatus::stalled: return "stalled";
-    case PlanStatus::limit: return "limit";
+    case SooState::iterating: return "iterating";
+    case SooState::stalled: return "stalled";
+    case SooState::reached: return "reached";
+    case SooState::limit: return "limit";
+    case SooState::cancelled: return "cancelled";
   }
   return "?";
 }
 
-std::string to_string(StallKind k) {
-  return k == StallKind::repeated_posture ? "repeated_posture" : "no_valid_candidate";
-}
-
 namespace {
+
+using Clock = std::chrono::steady_clock;
 
 std::string fmt(double v) {
   std::ostringstream s;
@@ -78,21 +82,6 @@ class Lattice {
   std::unordered_multimap<std::uint64_t, std::pair<int, int>> seen_;
 };
 
-// Neighbour offsets in lattice units over the active joints, as full n-vectors.
-std::vector<int> neighbour_offsets(int n, bool full);
-std::vector<int> active_offsets(int n, const std::vector<int>& active, bool full) {
-  if (active.empty()) return neighbour_offsets(n, full);
-  const int m = static_cast<int>(active.size());
-  const std::vector<int> sub = neighbour_offsets(m, full);
-  std::vector<int> out;
-  for (size_t c = 0; c < sub.size() / static_cast<size_t>(m); ++c) {
-    std::vector<int> off(n, 0);
-    for (int i = 0; i < m; ++i) off[active[i]] = sub[c * m + i];
-    out.insert(out.end(), off.begin(), off.end());
-  }
-  return out;
-}
-
 // Neighbour offsets in lattice units: +/- e_i, or the full 3^n - 1 neighbourhood.
 std::vector<int> neighbour_offsets(int n, bool full) {
   std::vector<int> out;
@@ -119,136 +108,162 @@ std::vector<int> neighbour_offsets(int n, bool full) {
   return out;
 }
 
-struct Walker {
-  const PlanProblem& problem;
-  const CollisionModel& world;
-  const KinematicModel& km;
-  int ee;
-  CollisionData data;
-  PlanResult& result;
-
-  const Frame& frame(const VecX& q) {
-    forward_kinematics(km, data.kin, q);
-    return data.kin.frames[ee];
+// Neighbour offsets in lattice units over the active joints, as full n-vectors.
+std::vector<int> active_offsets(int n, const std::vector<int>& active, bool full) {
+  if (active.empty()) return neighbour_offsets(n, full);
+  const int m = static_cast<int>(active.size());
+  const std::vector<int> sub = neighbour_offsets(m, full);
+  std::vector<int> out;
+  for (size_t c = 0; c < sub.size() / static_cast<size_t>(m); ++c) {
+    std::vector<int> off(n, 0);
+    for (int i = 0; i < m; ++i) off[active[i]] = sub[c * m + i];
+    out.insert(out.end(), off.begin(), off.end());
   }
-  // The goal's distance measure (reach: origin to target; look: target to the gaze ray).
-  double distance(const VecX& q) { return goal_error(problem, frame(q)).distance; }
-};
-
-double angle_between(const Vec3& a, const Vec3& b) {
-  // atan2 of |a x b| and a.b: accurate at small angles, where acos of a dot product is not.
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  return out;
 }
 
 }  // namespace
 
-GoalError goal_error(const PlanProblem& problem, const Frame& f) {
-  GoalError e;
-  if (problem.goal == GoalKind::look) {
-    const Vec3 gaze = f.R.col(0);
-    const Vec3 to = problem.target - f.p;
-    e.angle = angle_between(gaze, to);
-    // The target's distance from the gaze ray (from the eyes when it is behind them).
-    const double along = to.dot(gaze);
-    e.distance = along > 0.0 ? (to - along * gaze).norm() : to.norm();
-    e.cost = e.angle;
-    e.reached = e.angle <= problem.angle_tolerance;
-    return e;
-  }
-  e.distance = (f.p - problem.target).norm();
-  switch (problem.orientation) {
-    case OrientationKind::none: break;
-    case OrientationKind::rotation: {
-      // The angle of the rotation taking the frame to the target rotation.
-      const Eigen::AngleAxisd d(problem.target_rotation.transpose() * f.R);
-      e.angle = std::abs(d.angle());
-      break;
-    }
-    case OrientationKind::axis: e.angle = angle_between(f.R * problem.axis, problem.direction); break;
-  }
-  e.cost = e.distance + problem.orientation_weight * e.angle;
-  e.reached = e.distance <= problem.tolerance &&
-              (problem.orientation == OrientationKind::none || e.angle <= problem.angle_tolerance);
-  return e;
-}
+struct SooPlanner::Impl {
+  PlanProblem problem;
+  SooOptions options;
+  const CollisionModel& world;
+  const KinematicModel& km;
+  int n;
+  int ee;
+  CollisionData data;
+  mutable KinematicData snapshot_kin;
 
-const Frame& end_effector_frame(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
-  const KinematicModel& km = problem.world->kinematics();
-  const int ee = problem.end_effector < 0 ? km.end_effector() : problem.end_effector;
-  forward_kinematics(km, kin, q);
-  return kin.frames[static_cast<size_t>(ee)];
-}
-
-PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const CollisionModel& world = *problem.world;
-  const KinematicModel& km = world.kinematics();
-  const int n = km.num_dof();
-  const int ee = problem.end_effector < 0 ? km.end_effector() : problem.end_effector;
-  PlanResult result;
-  result.planner = "soo";
-  Walker w{problem, world, km, ee, CollisionData(world), result};
-
-  VecX q = problem.start;
-  double step = options.step;
-  result.path.push_back(q);
-
-  for (int a : options.active_dofs)
-    if (a < 0 || a >= n) throw std::invalid_argument("active joint index out of range");
-  const std::vector<int> offsets = active_offsets(n, options.active_dofs, options.full_neighbourhood);
-  const int ncand = static_cast<int>(offsets.size()) / std::max(1, n);
-  std::vector<std::pair<double, int>> order(ncand);
-  VecX cand(n);
-  Lattice lattice(n);
-  lattice.reset(0);
-
+  VecX q;
+  double step;
+  std::vector<int> offsets;
+  int ncand;
+  std::vector<std::pair<double, int>> order;
+  VecX cand;
+  Lattice lattice;
   // Guide points (follow_points) in force, the next one last; then the task's own goal.
   std::vector<Vec3> subgoals;
 
-  auto stall_and_advise = [&](StallKind kind, int repeat_of) -> bool {
-    StallRecord rec;
-    rec.iteration = result.iterations;
-    rec.kind = kind;
-    rec.posture = q;
-    rec.distance = w.distance(q);
-    rec.repeat_of = repeat_of;
-    rec.step = step;
-    rec.intervention = "none";
-    const int index = static_cast<int>(result.stalls.size()) + 1;
-    if (!subgoals.empty()) {
-      // A stall while following guide points ends the guide; the task goes on from here.
-      rec.effect = "guide points abandoned (" + std::to_string(subgoals.size()) + " left)";
-      rec.applied = true;
-      rec.source = "planner";
-      rec.intervention = "abandon_guide";
-      subgoals.clear();
-      lattice.reset(result.iterations);
-      result.stalls.push_back(rec);
-      return static_cast<int>(result.stalls.size()) < options.max_stalls;
+  PlanResult result;
+  SooState state = SooState::iterating;
+  bool done = false;                      // finished (reached, limit, cancelled, or stalled for good)
+  std::optional<StallContext> pending;    // the stall waiting for an answer
+  StallRecord pending_record;
+  // The stall answered last, while the planner has not moved since: a later apply() (the
+  // second half of a person's answer) adds to that answer instead of being a new stall.
+  std::optional<StallRecord> answered;
+  double busy_ms = 0.0;                   // time inside step / run / apply
+
+  std::function<void(const SooSnapshot&)> observer;
+  double observe_interval_s = 0.0;
+  Clock::time_point last_observed{};
+
+  Impl(const PlanProblem& p, const SooOptions& o)
+      : problem(p), options(o), world(*p.world), km(world.kinematics()), n(km.num_dof()),
+        ee(goal_frame(km, p.goal.frame)), data(world), snapshot_kin(km), q(p.start), step(o.step),
+        lattice(n) {}
+
+  const Frame& frame(const VecX& x) {
+    forward_kinematics(km, data.kin, x);
+    return data.kin.frames[ee];
+  }
+  double distance(const VecX& x) { return goal_error(problem.goal, frame(x)).distance; }
+
+  void finish(SooState s) {
+    state = s;
+    done = true;
+    pending.reset();
+    result.status = s == SooState::reached     ? PlanStatus::reached
+                    : s == SooState::limit     ? PlanStatus::limit
+                    : s == SooState::cancelled ? PlanStatus::cancelled
+                                               : PlanStatus::stalled;
+    result.step = step;
+    result.posture_checks = data.posture_checks;
+    notify(true);
+  }
+
+  SooSnapshot snapshot() const {
+    SooSnapshot s;
+    s.state = state;
+    s.posture = q;
+    forward_kinematics(km, snapshot_kin, q);
+    s.end_effector = snapshot_kin.frames[ee];
+    s.error = goal_error(problem.goal, s.end_effector);
+    s.iteration = result.iterations;
+    s.step = step;
+    s.stalls = result.stall_count;
+    s.guide_points_left = static_cast<int>(subgoals.size());
+    s.elapsed_ms = busy_ms;
+    return s;
+  }
+
+  void notify(bool state_change) {
+    if (!observer) return;
+    if (!state_change && observe_interval_s > 0.0) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - last_observed).count() < observe_interval_s) return;
+      last_observed = now;
+    } else {
+      last_observed = Clock::now();
     }
-    if (!advisor || index > options.max_stalls) {
-      result.stalls.push_back(rec);
-      return false;
-    }
+    observer(snapshot());
+  }
+
+  StallContext context(StallKind kind, int repeat_of) {
     StallContext ctx;
     ctx.problem = &problem;
     ctx.options = &options;
-    ctx.stall_index = index;
+    ctx.stall_index = result.stall_count;
     ctx.iteration = result.iterations;
     ctx.kind = kind;
     ctx.posture = q;
-    ctx.distance = rec.distance;
+    ctx.distance = distance(q);
     ctx.step = step;
     ctx.repeat_of = repeat_of;
-    Intervention act = advisor->advise(ctx);
-    rec.source = act.source.empty() ? advisor->name() : act.source;
+    return ctx;
+  }
+
+  // A stall: the guide in force is abandoned (the task goes on from here), or the planner
+  // waits for an answer (or gives up when the stall budget is spent). True: keep iterating.
+  bool stall(StallKind kind, int repeat_of) {
+    ++result.stall_count;
+    answered.reset();
+    StallContext ctx = context(kind, repeat_of);
+    StallRecord rec = stall_record(ctx);
+    if (!subgoals.empty()) {
+      rec.effect = "guide points abandoned (" + std::to_string(subgoals.size()) + " left)";
+      rec.applied = true;
+      rec.source = "planner";
+      rec.intervention = Intervention::Kind::abandon_guide;
+      subgoals.clear();
+      lattice.reset(result.iterations);
+      result.stalls.push_back(rec);
+      if (result.stall_count < options.max_stalls) return true;
+      finish(SooState::stalled);
+      return false;
+    }
+    if (result.stall_count > options.max_stalls) {
+      result.stalls.push_back(rec);
+      finish(SooState::stalled);
+      return false;
+    }
+    pending = ctx;
+    pending_record = rec;
+    state = SooState::stalled;
+    notify(true);
+    return false;
+  }
+
+  // One intervention applied to the current posture; the record says what it did.
+  void apply_one(const Intervention& act, StallRecord& rec) {
+    rec.source = act.source;
+    rec.intervention = act.kind;
     switch (act.kind) {
       case Intervention::Kind::none:
         rec.effect = act.note.empty() ? "no help offered" : act.note;
         break;
       case Intervention::Kind::set_step:
-        rec.intervention = "set_step";
-        if (act.step > 0.0) {
+        if (act.step > 0.0 && std::isfinite(act.step)) {
           rec.effect = "step " + fmt(step) + " -> " + fmt(act.step);
           step = act.step;
           rec.applied = true;
@@ -257,10 +272,9 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
         }
         break;
       case Intervention::Kind::set_posture:
-        rec.intervention = "set_posture";
         if (act.posture.size() != n || !km.within_limits(act.posture)) {
           rec.effect = "rejected: posture has the wrong size or leaves the joint limits";
-        } else if (!motion_is_free(world, w.data, q, act.posture)) {
+        } else if (!motion_is_free(world, data, q, act.posture)) {
           rec.effect = "rejected: the motion to the posture collides";
         } else {
           q = act.posture;
@@ -270,58 +284,66 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
         }
         break;
       case Intervention::Kind::follow_postures: {
-        rec.intervention = "follow_postures";
-        int done = 0;
+        int done_count = 0;
         for (const VecX& p : act.postures) {
-          if (p.size() != n || !km.within_limits(p) || !motion_is_free(world, w.data, q, p)) break;
+          if (p.size() != n || !km.within_limits(p) || !motion_is_free(world, data, q, p)) break;
           q = p;
           result.path.push_back(q);
-          ++done;
+          ++done_count;
         }
-        rec.applied = done > 0;
-        rec.effect = "followed " + std::to_string(done) + " of " + std::to_string(act.postures.size()) +
+        rec.applied = done_count > 0;
+        rec.effect = "followed " + std::to_string(done_count) + " of " + std::to_string(act.postures.size()) +
                      " guide postures";
-        if (done < static_cast<int>(act.postures.size())) rec.effect += " (the next one is not reachable)";
+        if (done_count < static_cast<int>(act.postures.size())) rec.effect += " (the next one is not reachable)";
         break;
       }
       case Intervention::Kind::follow_points:
-        rec.intervention = "follow_points";
-        for (auto it = act.points.rbegin(); it != act.points.rend(); ++it) subgoals.push_back(*it);
+        // After any points already in force (a person may add them one by one); the next
+        // point to reach is the last element.
+        subgoals.insert(subgoals.begin(), act.points.rbegin(), act.points.rend());
         rec.applied = !act.points.empty();
         rec.effect = "guiding the end effector through " + std::to_string(act.points.size()) + " points";
         break;
+      case Intervention::Kind::abandon_guide:
+        rec.applied = !subgoals.empty();
+        rec.effect = rec.applied ? "guide points abandoned (" + std::to_string(subgoals.size()) + " left)"
+                                 : "rejected: no guide points in force";
+        subgoals.clear();
+        break;
     }
     if (!act.note.empty() && act.kind != Intervention::Kind::none) rec.effect += "; " + act.note;
-    result.stalls.push_back(rec);
-    if (rec.applied) lattice.reset(result.iterations);
-    return rec.applied;
-  };
+  }
 
-  result.status = PlanStatus::limit;
-  if (!km.within_limits(q) || in_collision(world, w.data, q)) {
-    StallRecord rec;
-    rec.kind = StallKind::no_valid_candidate;
-    rec.posture = q;
-    rec.distance = w.distance(q);
-    rec.step = step;
-    rec.intervention = "none";
-    rec.effect = "the start posture collides or leaves the joint limits";
-    result.stalls.push_back(rec);
-    result.status = PlanStatus::stalled;
-  } else {
+  SooEvent event() const {
+    SooEvent e;
+    e.state = state;
+    e.stall = pending;
+    return e;
+  }
+
+  SooEvent advance(long long max_moves, const StopCondition& stop) {
+    if (done || pending) return event();
+    const auto t0 = Clock::now();
+    const bool check_stop = !stop.never();
+    long long moves = 0;
     while (true) {
       if (subgoals.empty()) {
-        if (goal_error(problem, w.frame(q)).reached) {
-          result.status = PlanStatus::reached;
+        if (goal_error(problem.goal, frame(q)).reached) {
+          finish(SooState::reached);
           break;
         }
-      } else if ((w.frame(q).p - subgoals.back()).norm() <= problem.tolerance) {
+      } else if ((frame(q).p - subgoals.back()).norm() <= problem.goal.tolerance) {
         subgoals.pop_back();
         lattice.reset(result.iterations);
         continue;
       }
       if (result.iterations >= options.max_iterations) {
-        result.status = PlanStatus::limit;
+        finish(SooState::limit);
+        break;
+      }
+      if (moves >= max_moves) break;
+      if (check_stop && stop()) {
+        finish(SooState::cancelled);
         break;
       }
       // Candidates q +/- dq: within limits, ranked by end-effector distance to the target.
@@ -335,8 +357,8 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
         }
         if (!inside) continue;
         // Guide points are positions; the task's own goal may add an orientation or be a gaze.
-        const Frame& f = w.frame(cand);
-        order[valid++] = {subgoals.empty() ? goal_error(problem, f).cost : (f.p - subgoals.back()).norm(), c};
+        const Frame& f = frame(cand);
+        order[valid++] = {subgoals.empty() ? goal_error(problem.goal, f).cost : (f.p - subgoals.back()).norm(), c};
       }
       std::sort(order.begin(), order.begin() + valid);
       // Keep the closest candidate whose motion is collision-free, even if it is further
@@ -346,166 +368,177 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
         const int c = order[i].second;
         const int* off = &offsets[static_cast<size_t>(c) * n];
         for (int j = 0; j < n; ++j) cand[j] = q[j] + off[j] * step;
-        if (motion_is_free(world, w.data, q, cand)) chosen = c;
+        if (motion_is_free(world, data, q, cand)) chosen = c;
       }
       if (chosen < 0) {
-        if (!stall_and_advise(StallKind::no_valid_candidate, -1)) {
-          result.status = PlanStatus::stalled;
-          break;
-        }
+        if (!stall(StallKind::no_valid_candidate, -1)) break;
         continue;
       }
       const int* off = &offsets[static_cast<size_t>(chosen) * n];
       for (int j = 0; j < n; ++j) q[j] += off[j] * step;
       lattice.move(off);
       ++result.iterations;
+      ++moves;
+      answered.reset();
       result.path.push_back(q);
       const int seen = lattice.visit(result.iterations);
-      if (seen >= 0) {
-        // The paper's local minimum: a posture of the trajectory has come back. The walk is
-        // deterministic, so from here it would cycle for ever.
-        if (!stall_and_advise(StallKind::repeated_posture, seen)) {
-          result.status = PlanStatus::stalled;
-          break;
-        }
-      }
+      // The paper's local minimum: a posture of the trajectory has come back. The walk is
+      // deterministic, so from here it would cycle for ever.
+      if (seen >= 0 && !stall(StallKind::repeated_posture, seen)) break;
+      notify(false);
     }
+    busy_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return event();
   }
-  result.step = step;
-  result.posture_checks = w.data.posture_checks;
-  // Planning time only: the dense re-check below is verification, timed on its own.
-  result.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  finish_result(problem, result);
-  return result;
+};
+
+SooPlanner::SooPlanner(const PlanProblem& problem, const SooOptions& options) {
+  if (!problem.world) throw std::invalid_argument("SooPlanner: the problem has no collision world");
+  const int n = problem.world->kinematics().num_dof();
+  for (int a : options.active_dofs)
+    if (a < 0 || a >= n) throw std::invalid_argument("active joint index out of range");
+  impl_ = std::make_unique<Impl>(problem, options);
+  Impl& m = *impl_;
+  m.result.planner = "soo";
+  m.result.path.push_back(m.q);
+  m.offsets = active_offsets(n, options.active_dofs, options.full_neighbourhood);
+  m.ncand = static_cast<int>(m.offsets.size()) / std::max(1, n);
+  m.order.resize(static_cast<size_t>(m.ncand));
+  m.cand.resize(n);
+  m.lattice.reset(0);
+  m.result.status = PlanStatus::limit;
+  if (m.q.size() != n || !m.km.within_limits(m.q) || in_collision(m.world, m.data, m.q)) {
+    StallRecord rec;
+    rec.kind = StallKind::no_valid_candidate;
+    rec.posture = m.q;
+    rec.distance = m.q.size() == n ? m.distance(m.q) : std::numeric_limits<double>::infinity();
+    rec.step = m.step;
+    rec.effect = "the start posture collides or leaves the joint limits";
+    m.result.stalls.push_back(rec);
+    m.finish(SooState::stalled);
+  }
 }
 
-void finish_result(const PlanProblem& problem, PlanResult& result) {
-  const CollisionModel& world = *problem.world;
-  const KinematicModel& km = world.kinematics();
-  const int ee = problem.end_effector < 0 ? km.end_effector() : problem.end_effector;
-  CollisionData data(world);
-  result.end_effector.clear();
-  result.end_effector.reserve(result.path.size());
-  for (const VecX& q : result.path) {
-    forward_kinematics(km, data.kin, q);
-    result.end_effector.push_back(data.kin.frames[ee].p);
+SooPlanner::~SooPlanner() = default;
+
+SooEvent SooPlanner::step(int n, const StopCondition& stop) { return impl_->advance(std::max(0, n), stop); }
+
+SooEvent SooPlanner::run(const StopCondition& stop) {
+  return impl_->advance(std::numeric_limits<long long>::max(), stop);
+}
+
+std::vector<AppliedIntervention> SooPlanner::apply(const std::vector<Intervention>& answer) {
+  Impl& m = *impl_;
+  std::vector<AppliedIntervention> out;
+  if (m.done) {
+    for (const Intervention& a : answer)
+      out.push_back({a.kind, false, "rejected: the planner has finished (" + to_string(m.state) + ")"});
+    return out;
   }
-  if (result.path.empty()) {
-    result.final_distance = std::numeric_limits<double>::infinity();
+  if (answer.empty()) {
+    if (m.pending) decline();
+    return out;
+  }
+  const auto t0 = Clock::now();
+  const bool requested = !m.pending;
+  StallRecord base;
+  if (m.pending) {
+    base = m.pending_record;
+  } else if (m.answered) {
+    base = *m.answered;  // more of the answer to the stall just answered
   } else {
-    const GoalError e = goal_error(problem, end_effector_frame(problem, data.kin, result.path.back()));
-    result.final_distance = e.distance;
-    result.final_angle = e.angle;
+    ++m.result.stall_count;
+    base = stall_record(m.context(StallKind::requested, -1));
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  result.collision_free = path_is_free(world, data, result.path);
-  result.verify_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::vector<Vec3> end_effector_trace(const CollisionModel& world, const std::vector<VecX>& path,
-                                     int end_effector, double spacing) {
-  const KinematicModel& km = world.kinematics();
-  const int ee = end_effector < 0 ? km.end_effector() : end_effector;
-  const double res = world.options().resolution;
-  const double scale = spacing > 0.0 ? res / spacing : 1.0;  // intervals at `spacing`
-  KinematicData kin(km);
-  std::vector<Vec3> out;
-  if (path.empty()) return out;
-  forward_kinematics(km, kin, path.front());
-  out.push_back(kin.frames[ee].p);
-  for (size_t i = 1; i < path.size(); ++i) {
-    const int n = std::max(1, static_cast<int>(std::ceil(motion_intervals(world, path[i - 1], path[i]) * scale)));
-    for (int k = 1; k <= n; ++k) {
-      forward_kinematics(km, kin, path[i - 1] + (static_cast<double>(k) / n) * (path[i] - path[i - 1]));
-      out.push_back(kin.frames[ee].p);
-    }
+  base.source.clear();
+  base.effect.clear();
+  base.applied = false;
+  base.intervention = Intervention::Kind::none;
+  m.answered = base;
+  bool any = false;
+  for (const Intervention& a : answer) {
+    StallRecord rec = base;
+    m.apply_one(a, rec);
+    any = any || rec.applied;
+    out.push_back({a.kind, rec.applied, rec.effect});
+    m.result.stalls.push_back(rec);
   }
-  return out;
-}
-
-double polyline_length(const std::vector<Vec3>& points) {
-  double s = 0.0;
-  for (size_t i = 1; i < points.size(); ++i) s += (points[i] - points[i - 1]).norm();
-  return s;
-}
-
-std::vector<VecX> shortcut_path(const CollisionModel& world, const std::vector<VecX>& path) {
-  if (path.size() < 3) return path;
-  CollisionData data(world);
-  std::vector<VecX> out = {path.front()};
-  size_t i = 0;
-  while (i + 1 < path.size()) {
-    size_t next = i + 1;  // always reachable: it is the planner's own step
-    for (size_t j = path.size() - 1; j > i + 1; --j)
-      if (motion_is_free(world, data, path[i], path[j])) {
-        next = j;
-        break;
-      }
-    out.push_back(path[next]);
-    i = next;
+  if (any) m.lattice.reset(m.result.iterations);
+  m.busy_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  if (requested) {
+    m.notify(true);
+    return out;
+  }
+  m.pending.reset();
+  if (any) {
+    m.state = SooState::iterating;
+    m.notify(true);
+  } else {
+    m.finish(SooState::stalled);
   }
   return out;
 }
 
-double directed_hausdorff(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
-  double worst = 0.0;
-  for (const Vec3& p : a) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : b) best = std::min(best, (p - q).squaredNorm());
-    worst = std::max(worst, best);
-  }
-  return std::sqrt(worst);
+void SooPlanner::decline() {
+  Impl& m = *impl_;
+  if (!m.pending) return;
+  m.result.stalls.push_back(m.pending_record);
+  m.finish(SooState::stalled);
 }
 
-double hausdorff_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
-  return std::max(directed_hausdorff(a, b), directed_hausdorff(b, a));
+void SooPlanner::cancel() {
+  if (!impl_->done) impl_->finish(SooState::cancelled);
 }
 
-// ---- advisors ---------------------------------------------------------------------------
+SooState SooPlanner::state() const { return impl_->state; }
+bool SooPlanner::finished() const { return impl_->done; }
+const std::optional<StallContext>& SooPlanner::pending_stall() const { return impl_->pending; }
+SooSnapshot SooPlanner::snapshot() const { return impl_->snapshot(); }
+const PlanResult& SooPlanner::result() const { return impl_->result; }
+const PlanProblem& SooPlanner::problem() const { return impl_->problem; }
+const SooOptions& SooPlanner::options() const { return impl_->options; }
 
-Intervention ScriptedAdvisor::advise(const StallContext& stall) {
-  for (const ScriptedAction& a : actions_)
-    if (a.on_stall == stall.stall_index) {
-      Intervention i = a.action;
-      i.source = "script";
-      return i;
+void SooPlanner::set_observer(std::function<void(const SooSnapshot&)> observer, double min_interval_s) {
+  impl_->observer = std::move(observer);
+  impl_->observe_interval_s = std::max(0.0, min_interval_s);
+}
+
+PlanResult SooPlanner::finish() {
+  Impl& m = *impl_;
+  if (!m.done) throw std::logic_error("SooPlanner::finish: the planner has not finished");
+  PlanResult r = m.result;
+  r.elapsed_ms = m.busy_ms;
+  finish_result(m.problem, r);
+  return r;
+}
+
+PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor,
+                    const StopCondition& stop) {
+  const auto t0 = Clock::now();
+  SooPlanner planner(problem, options);
+  while (!planner.finished()) {
+    const SooEvent e = planner.run(stop);
+    if (!e.stall) continue;  // finished (reached, limit, cancelled, stalled for good)
+    if (!advisor) {
+      planner.decline();
+      continue;
     }
-  Intervention none;
-  none.source = "script";
-  none.note = "no scripted intervention for stall " + std::to_string(stall.stall_index);
-  return none;
-}
-
-Intervention StepScheduleAdvisor::advise(const StallContext& stall) {
-  if (next_ == 0) base_step_ = stall.step;
-  Intervention i;
-  i.source = name();
-  if (next_ >= factors_.size()) {
-    i.note = "step schedule exhausted";
-    return i;
+    StallContext ctx = *e.stall;
+    ctx.stop = &stop;
+    Intervention act = advisor->advise(ctx);
+    if (act.source.empty()) act.source = advisor->name();
+    if (stop.cancelled()) {
+      // Cancelled while the advisor was working: its answer is not applied.
+      planner.cancel();
+      continue;
+    }
+    planner.apply(act);
   }
-  i.kind = Intervention::Kind::set_step;
-  i.step = base_step_ * factors_[next_++];
-  return i;
-}
-
-std::string ChainAdvisor::name() const {
-  std::string s;
-  for (const auto& a : advisors_) {
-    if (!s.empty()) s += '+';
-    s += a->name();
-  }
-  return s;
-}
-
-Intervention ChainAdvisor::advise(const StallContext& stall) {
-  Intervention last;
-  for (const auto& a : advisors_) {
-    last = a->advise(stall);
-    if (last.kind != Intervention::Kind::none) return last;
-  }
-  return last;
+  // Planning time, advice included; the dense re-check in finish() is verification, timed apart.
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  PlanResult r = planner.finish();
+  r.elapsed_ms = ms;
+  return r;
 }
 
 }  // namespace manikin

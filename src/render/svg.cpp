@@ -13,6 +13,14 @@
 // three orthographic views (top x-y, front x-z, side y-z) at one common scale. Coordinates are
 // computed here in pixels (SVG's y axis points down, so world v is flipped), which keeps stroke
 // widths in pixels and capsule widths true to scale.
+//
+// render_svg runs in named stages (the end of this file): what is drawn (what_is_drawn: the
+// postures, the hand's trace, the stalls, the obstacles' triangles, the targets), the world
+// window (focus_box, world_window), the views and the page's layout (choose_views,
+// view_scale, stats_line, layout_views, page_width), the legend (legend_items, place_legend),
+// then the page: draw_page_header, one draw_view per view (draw_view_header, draw_grid,
+// draw_scene, draw_robot, draw_front_outlines, draw_path, draw_targets, draw_stalls,
+// draw_axes) and draw_legend.
 #include "manikin/render.hpp"
 
 #include "manikin/kinematics.hpp"
@@ -453,25 +461,25 @@ void draw_posture(std::string& out, const View& view, const Robot& robot, const 
   out += "\n</g>\n";
 }
 
-}  // namespace
+// ---- what is drawn ------------------------------------------------------------------------
 
-std::string render_svg(const CollisionModel& world, const PlanProblem& problem, const PlanResult& result,
-                       const SvgOptions& options) {
-  const Robot& robot = world.robot();
-  const KinematicModel& model = robot.model;
-  const Scene& scene = world.scene();
-  const int ndof = model.num_dof();
-  int ee = problem.end_effector >= 0 ? problem.end_effector : model.end_effector();
-  if (ee < 0 || ee >= model.num_frames()) ee = model.num_frames() - 1;
+struct StallDraw {
+  Vec3 p;
+  int number;
+};
 
-  KinematicData kin(model);
-  auto ee_position = [&](const VecX& q) -> Vec3 {
-    if (q.size() != ndof || !q.allFinite() || ee < 0) return Vec3::Constant(NAN);
-    forward_kinematics(model, kin, q);
-    return kin.frames[ee].p;
-  };
+// Everything the picture shows, in world coordinates, computed once for all views.
+struct Picture {
+  std::vector<PostureDraw> postures;  // start, waypoints, end
+  std::vector<Vec3> trace;            // the end effector's
+  std::vector<StallDraw> stalls;      // where the end effector was at each stall
+  std::vector<ObstacleDraw> obstacles;
+  std::vector<SvgTarget> targets;
+};
 
-  // ---- what is drawn ----------------------------------------------------------------------
+// The postures of the result that fit the robot; else its start, else its neutral posture.
+std::vector<VecX> drawable_path(const Robot& robot, const PlanProblem& problem, const PlanResult& result) {
+  const int ndof = robot.model.num_dof();
   std::vector<VecX> path;
   for (const VecX& q : result.path)
     if (q.size() == ndof) path.push_back(q);
@@ -479,13 +487,18 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     if (problem.start.size() == ndof) path.push_back(problem.start);
     else if (robot.neutral.size() == ndof) path.push_back(robot.neutral);
   }
+  return path;
+}
 
-  // The postures drawn: start, `waypoints` evenly spaced ones in between, end.
+// The postures drawn: start, `waypoints` evenly spaced ones in between, end; coloured along
+// the ramp, the waypoints translucent.
+std::vector<PostureDraw> posture_draws(const KinematicModel& model, KinematicData& kin, const std::vector<VecX>& path,
+                                       int waypoints) {
   std::vector<size_t> drawn;
   if (!path.empty()) {
     const size_t n = path.size();
     drawn.push_back(0);
-    const int k = std::max(0, options.waypoints);
+    const int k = std::max(0, waypoints);
     for (int j = 1; j <= k; ++j) {
       const size_t i = static_cast<size_t>(std::llround(static_cast<double>(j) * (n - 1) / (k + 1)));
       if (i > drawn.back() && i < n - 1) drawn.push_back(i);
@@ -506,8 +519,14 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     pd.opacity = (is_start || is_end) ? 1.0 : 0.32;
     postures.push_back(std::move(pd));
   }
+  return postures;
+}
 
-  // The hand's true trace: segments between far-apart waypoints (RRT-Connect) are curves.
+// The hand's true trace: segments between far-apart waypoints (RRT-Connect) are curves. When
+// the path cannot be replayed, the result's own end-effector points.
+std::vector<Vec3> hand_trace(const CollisionModel& world, const std::vector<VecX>& path, const PlanResult& result,
+                             int ee) {
+  const KinematicModel& model = world.kinematics();
   std::vector<Vec3> trace;
   bool path_ok = !path.empty();
   for (const VecX& q : path)
@@ -519,17 +538,25 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     for (const Vec3& p : result.end_effector)
       if (finite(p)) trace.push_back(p);
   }
+  return trace;
+}
 
-  struct StallDraw {
-    Vec3 p;
-    int number;
+// The end effector at each stall, numbered from 1 (stalls at unusable postures are skipped).
+std::vector<StallDraw> stall_draws(const KinematicModel& model, KinematicData& kin, int ee, const PlanResult& result) {
+  auto ee_position = [&](const VecX& q) -> Vec3 {
+    if (q.size() != model.num_dof() || !q.allFinite() || ee < 0) return Vec3::Constant(NAN);
+    forward_kinematics(model, kin, q);
+    return kin.frames[ee].p;
   };
   std::vector<StallDraw> stalls;
   for (size_t i = 0; i < result.stalls.size(); ++i) {
     const Vec3 p = ee_position(result.stalls[i].posture);
     if (finite(p)) stalls.push_back({p, static_cast<int>(i) + 1});
   }
+  return stalls;
+}
 
+std::vector<ObstacleDraw> obstacle_draws(const Scene& scene) {
   std::vector<ObstacleDraw> obstacles;
   for (const Obstacle& o : scene.obstacles) {
     ObstacleDraw od;
@@ -537,27 +564,45 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     if (o.kind != Obstacle::Kind::sphere) obstacle_triangles(o, od.vertices, od.triangles);
     obstacles.push_back(std::move(od));
   }
+  return obstacles;
+}
 
+// The options' targets, else the problem's own; finite ones only, tolerances >= 0.
+std::vector<SvgTarget> picture_targets(const PlanProblem& problem, const SvgOptions& options) {
   std::vector<SvgTarget> targets = options.targets;
-  if (targets.empty() && finite(problem.target)) {
+  if (targets.empty() && finite(problem.goal.target)) {
     SvgTarget t;
-    t.point = problem.target;
-    t.tolerance = problem.goal == GoalKind::reach ? problem.tolerance : 0.0;
+    t.point = problem.goal.target;
+    t.tolerance = problem.goal.kind == GoalKind::reach ? problem.goal.tolerance : 0.0;
     targets.push_back(t);
   }
   targets.erase(std::remove_if(targets.begin(), targets.end(), [](const SvgTarget& t) { return !finite(t.point); }),
                 targets.end());
   for (SvgTarget& t : targets) t.tolerance = std::isfinite(t.tolerance) ? std::max(t.tolerance, 0.0) : 0.0;
-  const bool has_target = !targets.empty();
-  const double tolerance = has_target ? targets.front().tolerance : 0.0;
-  const bool any_gaze = std::any_of(targets.begin(), targets.end(), [](const SvgTarget& t) { return t.gaze; });
+  return targets;
+}
 
-  // ---- world window -------------------------------------------------------------------------
-  // Everything the motion concerns (arm, trace, target, stalls) is always in view; obstacles
-  // are added, but a huge one (a floor, a wall) is cut at 30 % of the motion's size beyond, so that it
-  // cannot shrink the arm to a speck. The panels clip their content to the frame.
+Picture what_is_drawn(const CollisionModel& world, const PlanProblem& problem, const PlanResult& result,
+                      const SvgOptions& options, int ee) {
+  const Robot& robot = world.robot();
+  KinematicData kin(robot.model);
+  const std::vector<VecX> path = drawable_path(robot, problem, result);
+  Picture p;
+  p.postures = posture_draws(robot.model, kin, path, options.waypoints);
+  p.trace = hand_trace(world, path, result, ee);
+  p.stalls = stall_draws(robot.model, kin, ee, result);
+  p.obstacles = obstacle_draws(world.scene());
+  p.targets = picture_targets(problem, options);
+  return p;
+}
+
+// ---- the world window ---------------------------------------------------------------------
+
+// Everything the motion concerns: the arm at every drawn posture, the trace, the targets (and
+// the eyes of a look), the stalls, the robot's base.
+Box3 focus_box(const Robot& robot, const Picture& picture) {
   Box3 focus;
-  for (const PostureDraw& pd : postures) {
+  for (const PostureDraw& pd : picture.postures) {
     for (const Frame& F : pd.frames) focus.add(F.p);
     for (const LinkShape& L : robot.links) {
       if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
@@ -573,14 +618,20 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
       }
     }
   }
-  for (const Vec3& p : trace) focus.add(p);
-  for (const SvgTarget& t : targets) {
+  for (const Vec3& p : picture.trace) focus.add(p);
+  for (const SvgTarget& t : picture.targets) {
     focus.add(t.point, t.tolerance);
     if (t.gaze) focus.add(t.eyes);
   }
-  for (const StallDraw& sd : stalls) focus.add(sd.p);
-  focus.add(model.base().translation());
+  for (const StallDraw& sd : picture.stalls) focus.add(sd.p);
+  focus.add(robot.model.base().translation());
+  return focus;
+}
 
+// The part of the world the views show: the focus is always in view; obstacles are added, but
+// a huge one (a floor, a wall) is cut at 30 % of the motion's size beyond, so that it cannot
+// shrink the arm to a speck. The panels clip their content to the frame.
+Box3 world_window(const Box3& focus, const std::vector<ObstacleDraw>& obstacles) {
   Box3 all = focus;
   for (const ObstacleDraw& od : obstacles) {
     if (od.o->kind == Obstacle::Kind::sphere) all.add(od.o->pose.translation(), od.o->radius);
@@ -593,33 +644,56 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     window.lo = all.lo.cwiseMax(focus.lo - Vec3::Constant(grow));
     window.hi = all.hi.cwiseMin(focus.hi + Vec3::Constant(grow));
   }
+  return window;
+}
 
-  // ---- views and layout ---------------------------------------------------------------------
+// ---- views and layout ---------------------------------------------------------------------
+
+// Sizes of the page (px).
+constexpr double kInner = 14.0;  // between content and frame
+constexpr double kMinFrameW = 150.0, kMinFrameH = 90.0;
+constexpr double kLeftStrip = 46.0, kTopStrip = 24.0, kBottomStrip = 38.0, kGap = 18.0;
+constexpr double kMargin = 16.0;
+constexpr double kTitleFont = 15.0, kStatsFont = 11.5;
+constexpr double kTitleH = 46.0;
+constexpr double kLegendFont = 11.0, kSwatchW = 26.0, kItemGap = 18.0, kLegendRowH = 18.0;
+
+// One top view for a planar robot; three right-handed views otherwise: from above (+z), from
+// the front (-y, x to the right), from the side (+x, y to the right).
+std::vector<View> choose_views(bool planar) {
   std::vector<View> views;
-  if (robot.planar) {
+  if (planar) {
     views.push_back({"top", "top view (x\u2013y)", 0, 1, +1});
   } else {
-    // Right-handed views: from above (+z), from the front (-y, x to the right), from the
-    // side (+x, y to the right).
     views.push_back({"top", "top view (x\u2013y)", 0, 1, +1});
     views.push_back({"front", "front view (x\u2013z)", 0, 2, -1});
     views.push_back({"side", "side view (y\u2013z)", 1, 2, +1});
   }
+  return views;
+}
+
+// The common scale of the views: pixels per metre and the tick spacing (m, grid, ticks and
+// scale bar).
+struct Scale {
+  double s = 1.0;
+  double tick = 1.0;
+};
+
+Scale view_scale(const std::vector<View>& views, const Box3& window, const SvgOptions& options) {
   double extent = 0.0;
   for (const View& v : views)
     extent = std::max({extent, window.hi[v.u] - window.lo[v.u], window.hi[v.v] - window.lo[v.v]});
   if (!(extent > 1e-6)) extent = 0.1;
-
-  const double inner = 14.0;                        // px between content and frame
   const double view_px = std::max(options.view_size_px, 120.0);
-  const double s = (view_px - 2 * inner) / extent;  // px per m, the same in every view
-  const double tick = nice_round(extent / 5.0);      // m, grid, ticks and scale bar
-  const double min_frame_w = 150.0, min_frame_h = 90.0;
-  const double left_strip = 46.0, top_strip = 24.0, bottom_strip = 38.0, gap = 18.0;
-  const double margin = 16.0;
+  Scale sc;
+  sc.s = (view_px - 2 * kInner) / extent;  // px per m, the same in every view
+  sc.tick = nice_round(extent / 5.0);
+  return sc;
+}
 
-  // Title and stats.
-  const std::string title = options.title.empty() ? robot.name : options.title;
+// The line under the title: status, iterations, step, tasks or the final distance or gaze,
+// stalls, planner.
+std::string stats_line(const KinematicModel& model, const PlanProblem& problem, const PlanResult& result) {
   std::string stats = "status: " + to_string(result.status) + "  \u00b7  " + std::to_string(result.iterations) +
                       " iterations";
   if (result.step > 0.0) {  // SOO runs; RRT-Connect has no step
@@ -633,7 +707,7 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     int reached = 0;
     for (const TaskOutcome& t : result.tasks) reached += t.attempted && t.status == PlanStatus::reached;
     stats += "  \u00b7  " + std::to_string(reached) + " of " + std::to_string(result.tasks.size()) + " tasks done";
-  } else if (problem.goal == GoalKind::look) {
+  } else if (problem.goal.kind == GoalKind::look) {
     stats += "  \u00b7  gaze " + fmt("%.3g", result.final_angle * 180.0 / pi) + " deg off the target";
   } else {
     stats += "  \u00b7  final distance " + distance_label(result.final_distance);
@@ -641,19 +715,28 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
   if (!result.stalls.empty())
     stats += "  \u00b7  " + std::to_string(result.stalls.size()) + (result.stalls.size() == 1 ? " stall" : " stalls");
   if (!result.planner.empty()) stats += "  \u00b7  planner " + result.planner;
-  const double title_font = 15.0, stats_font = 11.5;
-  const double title_h = 46.0;
+  return stats;
+}
 
-  double x = margin;
+// The row of panels: its width and height (px).
+struct Row {
+  double width = 0.0, height = 0.0;
+};
+
+// Places the views side by side in one row (each frame large enough for its content and its
+// header, the content centred).
+Row layout_views(std::vector<View>& views, const Box3& window, const Scale& sc) {
+  const double s = sc.s, tick = sc.tick;
+  double x = kMargin;
   double row_h = 0.0;
   for (View& v : views) {
     double ulo = window.lo[v.u], uhi = window.hi[v.u], vlo = window.lo[v.v], vhi = window.hi[v.v];
     // centre content in frames made larger than it for the labels
-    const double cw = (uhi - ulo) * s + 2 * inner, ch = (vhi - vlo) * s + 2 * inner;
+    const double cw = (uhi - ulo) * s + 2 * kInner, ch = (vhi - vlo) * s + 2 * kInner;
     // room above the frame for the view's name and the scale bar
     const double header_w = text_width(v.label, 12) + 24 + tick * s + 8 + text_width(cm_label(tick, tick) + " cm", 11);
-    v.fw = std::max({cw, min_frame_w, header_w});
-    v.fh = std::max(ch, min_frame_h);
+    v.fw = std::max({cw, kMinFrameW, header_w});
+    v.fh = std::max(ch, kMinFrameH);
     v.s = s;
     const double uc = 0.5 * (ulo + uhi), vc = 0.5 * (vlo + vhi);
     v.u0 = uc - 0.5 * v.fw / s;
@@ -661,27 +744,43 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
     v.v1 = vc + 0.5 * v.fh / s;
     v.v0 = vc - 0.5 * v.fh / s;
     v.x = x;
-    v.y = margin + title_h;
-    v.fx = x + left_strip;
-    v.fy = v.y + top_strip;
-    v.panel_w = left_strip + v.fw;
-    v.panel_h = top_strip + v.fh + bottom_strip;
-    x += v.panel_w + gap;
+    v.y = kMargin + kTitleH;
+    v.fx = x + kLeftStrip;
+    v.fy = v.y + kTopStrip;
+    v.panel_w = kLeftStrip + v.fw;
+    v.panel_h = kTopStrip + v.fh + kBottomStrip;
+    x += v.panel_w + kGap;
     row_h = std::max(row_h, v.panel_h);
   }
-  const double panels_w = x - gap - margin;
-  double width = std::max({panels_w, text_width(title, title_font) * 1.05, text_width(stats, stats_font)}) + 2 * margin;
-  // centre the panels if the text is wider
-  const double shift = 0.5 * (width - 2 * margin - panels_w);
+  return {x - kGap - kMargin, row_h};
+}
+
+// The page's width: the panels or the title and stats, whichever is wider; the panels are
+// centred if the text is wider.
+double page_width(std::vector<View>& views, double panels_w, const std::string& title, const std::string& stats) {
+  const double width = std::max({panels_w, text_width(title, kTitleFont) * 1.05, text_width(stats, kStatsFont)}) + 2 * kMargin;
+  const double shift = 0.5 * (width - 2 * kMargin - panels_w);
   for (View& v : views) {
     v.x += shift;
     v.fx += shift;
   }
+  return width;
+}
 
-  // Legend, flowed into rows.
-  struct LegendItem {
-    std::string kind, label;
-  };
+// ---- legend -------------------------------------------------------------------------------
+
+struct LegendItem {
+  std::string kind, label;
+};
+struct Placed {
+  double x, y;
+};
+
+std::vector<LegendItem> legend_items(const Picture& picture) {
+  const std::vector<SvgTarget>& targets = picture.targets;
+  const bool has_target = !targets.empty();
+  const double tolerance = has_target ? targets.front().tolerance : 0.0;
+  const bool any_gaze = std::any_of(targets.begin(), targets.end(), [](const SvgTarget& t) { return t.gaze; });
   std::vector<LegendItem> legend = {{"start", "start posture"}, {"waypoint", "waypoints"}, {"end", "end posture"},
                                     {"trace", "end-effector path"}};
   if (has_target)
@@ -689,42 +788,33 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
                                                    : tolerance > 0.0 ? "target (tolerance " + distance_label(tolerance) + ")"
                                                    : any_gaze        ? "look target, line of sight"
                                                                      : "target"});
-  if (!stalls.empty()) legend.push_back({"stall", "stall (local minimum), numbered"});
-  if (!obstacles.empty()) legend.push_back({"obstacle", "obstacle"});
-  const double legend_font = 11.0, swatch_w = 26.0, item_gap = 18.0, legend_row_h = 18.0;
-  struct Placed {
-    double x, y;
-  };
+  if (!picture.stalls.empty()) legend.push_back({"stall", "stall (local minimum), numbered"});
+  if (!picture.obstacles.empty()) legend.push_back({"obstacle", "obstacle"});
+  return legend;
+}
+
+// The legend flowed into rows of the page's width; positions relative to the legend's top.
+std::vector<Placed> place_legend(const std::vector<LegendItem>& legend, double width) {
   std::vector<Placed> placed;
-  {
-    double lx = margin, ly = 0.0;
-    for (const LegendItem& it : legend) {
-      const double w = swatch_w + 6 + text_width(it.label, legend_font);
-      if (lx > margin && lx + w > width - margin) {
-        lx = margin;
-        ly += legend_row_h;
-      }
-      placed.push_back({lx, ly});
-      lx += w + item_gap;
+  double lx = kMargin, ly = 0.0;
+  for (const LegendItem& it : legend) {
+    const double w = kSwatchW + 6 + text_width(it.label, kLegendFont);
+    if (lx > kMargin && lx + w > width - kMargin) {
+      lx = kMargin;
+      ly += kLegendRowH;
     }
+    placed.push_back({lx, ly});
+    lx += w + kItemGap;
   }
-  const double legend_y = margin + title_h + row_h + 10.0;
-  const double legend_h = placed.empty() ? 0.0 : placed.back().y + legend_row_h;
-  const double height = legend_y + legend_h + margin;
+  return placed;
+}
 
-  // An id suffix so that several pictures inlined in one HTML page keep their clip paths apart.
-  std::uint32_t h = 2166136261u;
-  auto hash = [&h](std::string_view sv) {
-    for (unsigned char c : sv) h = (h ^ c) * 16777619u;
-  };
-  hash(title);
-  hash(stats);
-  hash(num(width) + num(height));
-  const std::string uid = fmt("%08x", h);
+// ---- emitting -----------------------------------------------------------------------------
 
-  // ---- emit ---------------------------------------------------------------------------------
-  std::string out;
-  out.reserve(64 * 1024);
+// The <svg> element's start: size, title, description, one clip path per view, background,
+// title and stats lines.
+void draw_page_header(std::string& out, double width, double height, const std::string& title, const std::string& stats,
+                      const std::vector<View>& views, const std::string& uid) {
   out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num(width) + "\" height=\"" +
          num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"" + kFont +
          "\">\n";
@@ -736,210 +826,252 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
            "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) + "\"/></clipPath>\n";
   out += "</defs>\n";
   out += "<rect x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) + "\" fill=\"#ffffff\"/>\n";
-  out += "<text class=\"title\" x=\"" + num(margin) + "\" y=\"" + num(margin + 14) + "\" font-size=\"" +
-         num(title_font) + "\" font-weight=\"bold\" fill=\"#111111\">" + escape(title) + "</text>\n";
-  out += "<text class=\"stats\" x=\"" + num(margin) + "\" y=\"" + num(margin + 33) + "\" font-size=\"" +
-         num(stats_font) + "\" fill=\"#333333\">" + escape(stats) + "</text>\n";
+  out += "<text class=\"title\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 14) + "\" font-size=\"" +
+         num(kTitleFont) + "\" font-weight=\"bold\" fill=\"#111111\">" + escape(title) + "</text>\n";
+  out += "<text class=\"stats\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 33) + "\" font-size=\"" +
+         num(kStatsFont) + "\" fill=\"#333333\">" + escape(stats) + "</text>\n";
+}
 
-  for (const View& v : views) {
-    out += "<g class=\"view\" id=\"view-" + v.key + "\">\n";
-    // view name and scale bar above the frame
-    out += "<text x=\"" + num(v.fx) + "\" y=\"" + num(v.fy - 8) + "\" font-size=\"12\" font-weight=\"bold\" fill=\"#222222\">" +
-           escape(v.label) + "</text>\n";
-    {
-      const double bar = tick * s;
-      const double bx1 = v.fx + v.fw, bx0 = bx1 - bar, by = v.fy - 9;
-      out += "<g class=\"scale-bar\"><path d=\"M" + num(bx0) + "," + num(by - 3) + "V" + num(by + 3) + "M" + num(bx0) + "," +
-             num(by) + "H" + num(bx1) + "M" + num(bx1) + "," + num(by - 3) + "V" + num(by + 3) +
-             "\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/>";
-      out += "<text x=\"" + num(bx0 - 5) + "\" y=\"" + num(by + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#222222\">" +
-             cm_label(tick, tick) + " cm</text></g>\n";
-    }
-    out += "<rect class=\"frame\" x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" +
-           num(v.fh) + "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
-
-    out += "<g clip-path=\"url(#clip-" + v.key + "-" + uid + ")\">\n";
-    // grid
-    {
-      std::string d;
-      for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
-        const double px = v.fx + (k * tick - v.u0) * s;
-        path_cmd(d, 'M', px, v.fy);
-        path_cmd(d, 'V', v.fy + v.fh);
-      }
-      for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
-        const double py = v.fy + (v.v1 - k * tick) * s;
-        path_cmd(d, 'M', v.fx, py);
-        path_cmd(d, 'H', v.fx + v.fw);
-      }
-      if (!d.empty()) out += "<path class=\"grid\" d=\"" + d + "\" fill=\"none\" stroke=\"#e6e8ec\" stroke-width=\"1\"/>\n";
-    }
-    // obstacles, farthest first; the outlines of those nearer to the viewer than the arm again after it
-    std::vector<std::pair<double, size_t>> obstacle_order;
-    std::vector<bool> in_front(obstacles.size(), false);
-    {
-      const double arm_depth = v.depth(0.5 * (focus.lo + focus.hi));
-      for (size_t i = 0; i < obstacles.size(); ++i) {
-        Box3 b;
-        if (obstacles[i].o->kind == Obstacle::Kind::sphere) b.add(obstacles[i].o->pose.translation());
-        for (const Vec3& p : obstacles[i].vertices) b.add(p);
-        const double d = b.empty() ? 0.0 : v.depth(0.5 * (b.lo + b.hi));
-        in_front[i] = !robot.planar && !focus.empty() && d > arm_depth + 1e-6;
-        obstacle_order.emplace_back(d, i);
-      }
-      std::stable_sort(obstacle_order.begin(), obstacle_order.end());
-      const double dmin = obstacle_order.empty() ? 0.0 : obstacle_order.front().first;
-      const double dmax = obstacle_order.empty() ? 0.0 : obstacle_order.back().first;
-      for (const auto& [d, i] : obstacle_order) {
-        const std::string fill =
-            dmax - dmin > 1e-6 ? hex(mix(kObstacleFar, kObstacleNear, (d - dmin) / (dmax - dmin))) : kObstacleFill;
-        draw_obstacle(out, v, obstacles[i], fill, false);
-      }
-    }
-    // base of the robot
-    {
-      const Vec3 b = model.base().translation();
-      if (finite(b)) {
-        const Vec2 p = v.px(b);
-        out += "<rect class=\"base\" x=\"" + num(p.x() - 5) + "\" y=\"" + num(p.y() - 5) +
-               "\" width=\"10\" height=\"10\" fill=\"#444444\"/>\n";
-      }
-    }
-    // the arm: waypoints first (light), then the end, then the start on top
-    for (const PostureDraw& pd : postures)
-      if (pd.role == "waypoint") draw_posture(out, v, robot, pd);
-    for (const PostureDraw& pd : postures)
-      if (pd.role == "end") draw_posture(out, v, robot, pd);
-    for (const PostureDraw& pd : postures)
-      if (pd.role == "start") draw_posture(out, v, robot, pd);
-    for (const auto& [d, i] : obstacle_order)
-      if (in_front[i]) draw_obstacle(out, v, obstacles[i], "none", true);
-    // end-effector trace, points closer than half a pixel merged
-    if (trace.size() >= 2) {
-      std::string d;
-      Vec2 last(NAN, NAN);
-      for (size_t i = 0; i < trace.size(); ++i) {
-        const Vec2 p = v.px(trace[i]);
-        if (i > 0 && i + 1 < trace.size() && (p - last).norm() < 0.5) continue;
-        path_cmd(d, d.empty() ? 'M' : 'L', p.x(), p.y());
-        last = p;
-      }
-      out += "<path class=\"trace\" d=\"" + d + "\" fill=\"none\" stroke=\"" + kTraceColour +
-             "\" stroke-width=\"1.4\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n";
-    }
-    // target
-    for (const SvgTarget& t : targets) {
-      const Vec2 p = v.px(t.point);
-      const double r = t.tolerance * s, a = 7.0;
-      out += "<g class=\"target\">";
-      if (t.gaze) {
-        const Vec2 e = v.px(t.eyes);
-        out += "<line class=\"gaze\" x1=\"" + num(e.x()) + "\" y1=\"" + num(e.y()) + "\" x2=\"" + num(p.x()) + "\" y2=\"" +
-               num(p.y()) + "\" stroke=\"" + kTargetColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"6,3\"/>";
-      }
-      if (r > 0.0)
-        out += "<circle class=\"target-tol\" cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" + num(r) +
-               "\" fill=\"" + kTargetColour + "\" fill-opacity=\"0.15\" stroke=\"" + kTargetColour +
-               "\" stroke-width=\"1.2\" stroke-dasharray=\"3,2\"/>";
-      out += "<path d=\"M" + num(p.x() - a) + "," + num(p.y() - a) + "L" + num(p.x() + a) + "," + num(p.y() + a) + "M" +
-             num(p.x() - a) + "," + num(p.y() + a) + "L" + num(p.x() + a) + "," + num(p.y() - a) + "\" stroke=\"" +
-             kTargetColour + "\" stroke-width=\"2.2\" stroke-linecap=\"round\"/>";
-      if (!t.label.empty())
-        out += "<text class=\"target-label\" x=\"" + num(p.x() + a + 3) + "\" y=\"" + num(p.y() + a + 9) +
-               "\" font-size=\"10\" fill=\"" + kTargetColour + "\">" + escape(t.label) + "</text>";
-      out += "</g>\n";
-    }
-    // stalls: stalls that fall on (nearly) the same spot in this view share one marker, whose
-    // label lists their numbers; labels go where they overlap no other label and stay inside
-    // the frame.
-    {
-      struct Group {
-        Vec2 p;
-        std::vector<int> numbers;
-      };
-      std::vector<Group> groups;
-      for (const StallDraw& sd : stalls) {
-        const Vec2 p = v.px(sd.p);
-        bool merged = false;
-        for (Group& g : groups)
-          if ((g.p - p).norm() < 10.0) {
-            g.numbers.push_back(sd.number);
-            merged = true;
-            break;
-          }
-        if (!merged) groups.push_back({p, {sd.number}});
-      }
-      struct Rect {
-        double x0, y0, x1, y1;
-      };
-      std::vector<Rect> taken;
-      for (const Group& g : groups) {
-        out += "<g class=\"stall\"><circle cx=\"" + num(g.p.x()) + "\" cy=\"" + num(g.p.y()) + "\" r=\"5.5\" fill=\"" +
-               kStallColour + "\" fill-opacity=\"0.25\" stroke=\"" + kStallColour + "\" stroke-width=\"1.8\"/>";
-        const std::string label = number_list(g.numbers);
-        const double lw = text_width(label, 12) * 1.1, lh = 12;
-        // candidate places: right-above, left-above, right-below, left-below, then farther out
-        const std::array<std::array<double, 2>, 8> offsets = {{{8, -8}, {-8 - lw, -8}, {8, 8 + lh}, {-8 - lw, 8 + lh},
-                                                               {8, -20}, {-8 - lw, -20}, {8, 20 + lh}, {-8 - lw, 20 + lh}}};
-        Rect best{g.p.x() + 8, g.p.y() - 8 - lh, g.p.x() + 8 + lw, g.p.y() - 8};
-        for (const auto& off : offsets) {
-          const Rect r{g.p.x() + off[0], g.p.y() + off[1] - lh, g.p.x() + off[0] + lw, g.p.y() + off[1]};
-          const bool inside = r.x0 >= v.fx + 2 && r.x1 <= v.fx + v.fw - 2 && r.y0 >= v.fy + 2 && r.y1 <= v.fy + v.fh - 2;
-          bool free = inside;
-          for (const Rect& t : taken)
-            if (r.x0 < t.x1 && t.x0 < r.x1 && r.y0 < t.y1 && t.y0 < r.y1) free = false;
-          if (free) {
-            best = r;
-            break;
-          }
-        }
-        taken.push_back(best);
-        out += "<text class=\"stall-label\" x=\"" + num(best.x0) + "\" y=\"" + num(best.y1 - 1) +
-               "\" font-size=\"12\" font-weight=\"bold\" fill=\"" + kStallColour +
-               "\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\">" +
-               escape(label) + "</text></g>\n";
-      }
-    }
-    out += "</g>\n";  // clipped content
-
-    // frame, ticks, tick labels, axis names
-    out += "<rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) +
-           "\" fill=\"none\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
-    {
-      std::string d, labels;
-      const double yb = v.fy + v.fh;
-      for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
-        const double px = v.fx + (k * tick - v.u0) * s;
-        path_cmd(d, 'M', px, yb);
-        d += "v4";
-        labels += "<text x=\"" + num(px) + "\" y=\"" + num(yb + 15) + "\" text-anchor=\"middle\">" +
-                  cm_label(k * tick, tick) + "</text>";
-      }
-      for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
-        const double py = v.fy + (v.v1 - k * tick) * s;
-        path_cmd(d, 'M', v.fx, py);
-        d += "h-4";
-        labels += "<text x=\"" + num(v.fx - 6) + "\" y=\"" + num(py + 3.5) + "\" text-anchor=\"end\">" +
-                  cm_label(k * tick, tick) + "</text>";
-      }
-      out += "<path d=\"" + d + "\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
-      out += "<g class=\"ticks\" font-size=\"10\" fill=\"#444444\">" + labels + "</g>\n";
-      const double ax = v.fx + 0.5 * v.fw, ay = yb + 31;
-      out += "<text x=\"" + num(ax) + "\" y=\"" + num(ay) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\">" +
-             std::string(axis_name(v.u)) + " (cm)</text>\n";
-      const double lx = v.fx - 34, ly = v.fy + 0.5 * v.fh;
-      out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\" transform=\"rotate(-90 " +
-             num(lx) + " " + num(ly) + ")\">" + std::string(axis_name(v.v)) + " (cm)</text>\n";
-    }
-    out += "</g>\n";  // view
+// The view's name and scale bar above its frame, and the frame's white background.
+void draw_view_header(std::string& out, const View& v, double tick) {
+  out += "<text x=\"" + num(v.fx) + "\" y=\"" + num(v.fy - 8) + "\" font-size=\"12\" font-weight=\"bold\" fill=\"#222222\">" +
+         escape(v.label) + "</text>\n";
+  {
+    const double bar = tick * v.s;
+    const double bx1 = v.fx + v.fw, bx0 = bx1 - bar, by = v.fy - 9;
+    out += "<g class=\"scale-bar\"><path d=\"M" + num(bx0) + "," + num(by - 3) + "V" + num(by + 3) + "M" + num(bx0) + "," +
+           num(by) + "H" + num(bx1) + "M" + num(bx1) + "," + num(by - 3) + "V" + num(by + 3) +
+           "\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/>";
+    out += "<text x=\"" + num(bx0 - 5) + "\" y=\"" + num(by + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#222222\">" +
+           cm_label(tick, tick) + " cm</text></g>\n";
   }
+  out += "<rect class=\"frame\" x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" +
+         num(v.fh) + "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
+}
 
-  // legend
-  out += "<g class=\"legend\" font-size=\"" + num(legend_font) + "\" fill=\"#222222\">\n";
+// A faint grid at the tick spacing.
+void draw_grid(std::string& out, const View& v, double tick) {
+  const double s = v.s;
+  std::string d;
+  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+    const double px = v.fx + (k * tick - v.u0) * s;
+    path_cmd(d, 'M', px, v.fy);
+    path_cmd(d, 'V', v.fy + v.fh);
+  }
+  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+    const double py = v.fy + (v.v1 - k * tick) * s;
+    path_cmd(d, 'M', v.fx, py);
+    path_cmd(d, 'H', v.fx + v.fw);
+  }
+  if (!d.empty()) out += "<path class=\"grid\" d=\"" + d + "\" fill=\"none\" stroke=\"#e6e8ec\" stroke-width=\"1\"/>\n";
+}
+
+// The order the obstacles are painted in (farthest first, by the depth of their bounding
+// box's centre) and which lie nearer to the viewer than the arm.
+struct SceneOrder {
+  std::vector<std::pair<double, size_t>> order;  // depth, obstacle
+  std::vector<bool> in_front;
+};
+
+// The scene, farthest obstacle first, shaded by depth.
+SceneOrder draw_scene(std::string& out, const View& v, const std::vector<ObstacleDraw>& obstacles, const Box3& focus,
+                      bool planar) {
+  SceneOrder so;
+  so.in_front.assign(obstacles.size(), false);
+  const double arm_depth = v.depth(0.5 * (focus.lo + focus.hi));
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    Box3 b;
+    if (obstacles[i].o->kind == Obstacle::Kind::sphere) b.add(obstacles[i].o->pose.translation());
+    for (const Vec3& p : obstacles[i].vertices) b.add(p);
+    const double d = b.empty() ? 0.0 : v.depth(0.5 * (b.lo + b.hi));
+    so.in_front[i] = !planar && !focus.empty() && d > arm_depth + 1e-6;
+    so.order.emplace_back(d, i);
+  }
+  std::stable_sort(so.order.begin(), so.order.end());
+  const double dmin = so.order.empty() ? 0.0 : so.order.front().first;
+  const double dmax = so.order.empty() ? 0.0 : so.order.back().first;
+  for (const auto& [d, i] : so.order) {
+    const std::string fill =
+        dmax - dmin > 1e-6 ? hex(mix(kObstacleFar, kObstacleNear, (d - dmin) / (dmax - dmin))) : kObstacleFill;
+    draw_obstacle(out, v, obstacles[i], fill, false);
+  }
+  return so;
+}
+
+// The outlines of the obstacles nearer to the viewer than the arm, over it.
+void draw_front_outlines(std::string& out, const View& v, const std::vector<ObstacleDraw>& obstacles, const SceneOrder& so) {
+  for (const auto& [d, i] : so.order)
+    if (so.in_front[i]) draw_obstacle(out, v, obstacles[i], "none", true);
+}
+
+// The robot: its base, then the arm: waypoints first (light), then the end, then the start on
+// top.
+void draw_robot(std::string& out, const View& v, const Robot& robot, const std::vector<PostureDraw>& postures) {
+  {
+    const Vec3 b = robot.model.base().translation();
+    if (finite(b)) {
+      const Vec2 p = v.px(b);
+      out += "<rect class=\"base\" x=\"" + num(p.x() - 5) + "\" y=\"" + num(p.y() - 5) +
+             "\" width=\"10\" height=\"10\" fill=\"#444444\"/>\n";
+    }
+  }
+  for (const PostureDraw& pd : postures)
+    if (pd.role == "waypoint") draw_posture(out, v, robot, pd);
+  for (const PostureDraw& pd : postures)
+    if (pd.role == "end") draw_posture(out, v, robot, pd);
+  for (const PostureDraw& pd : postures)
+    if (pd.role == "start") draw_posture(out, v, robot, pd);
+}
+
+// The end-effector trace, points closer than half a pixel merged.
+void draw_path(std::string& out, const View& v, const std::vector<Vec3>& trace) {
+  if (trace.size() < 2) return;
+  std::string d;
+  Vec2 last(NAN, NAN);
+  for (size_t i = 0; i < trace.size(); ++i) {
+    const Vec2 p = v.px(trace[i]);
+    if (i > 0 && i + 1 < trace.size() && (p - last).norm() < 0.5) continue;
+    path_cmd(d, d.empty() ? 'M' : 'L', p.x(), p.y());
+    last = p;
+  }
+  out += "<path class=\"trace\" d=\"" + d + "\" fill=\"none\" stroke=\"" + kTraceColour +
+         "\" stroke-width=\"1.4\" stroke-linejoin=\"round\" stroke-linecap=\"round\"/>\n";
+}
+
+// Each target: the cross, the tolerance circle, a look's line of sight, the label.
+void draw_targets(std::string& out, const View& v, const std::vector<SvgTarget>& targets) {
+  for (const SvgTarget& t : targets) {
+    const Vec2 p = v.px(t.point);
+    const double r = t.tolerance * v.s, a = 7.0;
+    out += "<g class=\"target\">";
+    if (t.gaze) {
+      const Vec2 e = v.px(t.eyes);
+      out += "<line class=\"gaze\" x1=\"" + num(e.x()) + "\" y1=\"" + num(e.y()) + "\" x2=\"" + num(p.x()) + "\" y2=\"" +
+             num(p.y()) + "\" stroke=\"" + kTargetColour + "\" stroke-width=\"1.2\" stroke-dasharray=\"6,3\"/>";
+    }
+    if (r > 0.0)
+      out += "<circle class=\"target-tol\" cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" + num(r) +
+             "\" fill=\"" + kTargetColour + "\" fill-opacity=\"0.15\" stroke=\"" + kTargetColour +
+             "\" stroke-width=\"1.2\" stroke-dasharray=\"3,2\"/>";
+    out += "<path d=\"M" + num(p.x() - a) + "," + num(p.y() - a) + "L" + num(p.x() + a) + "," + num(p.y() + a) + "M" +
+           num(p.x() - a) + "," + num(p.y() + a) + "L" + num(p.x() + a) + "," + num(p.y() - a) + "\" stroke=\"" +
+           kTargetColour + "\" stroke-width=\"2.2\" stroke-linecap=\"round\"/>";
+    if (!t.label.empty())
+      out += "<text class=\"target-label\" x=\"" + num(p.x() + a + 3) + "\" y=\"" + num(p.y() + a + 9) +
+             "\" font-size=\"10\" fill=\"" + kTargetColour + "\">" + escape(t.label) + "</text>";
+    out += "</g>\n";
+  }
+}
+
+// The stalls: stalls that fall on (nearly) the same spot in this view share one marker, whose
+// label lists their numbers; labels go where they overlap no other label and stay inside the
+// frame.
+void draw_stalls(std::string& out, const View& v, const std::vector<StallDraw>& stalls) {
+  struct Group {
+    Vec2 p;
+    std::vector<int> numbers;
+  };
+  std::vector<Group> groups;
+  for (const StallDraw& sd : stalls) {
+    const Vec2 p = v.px(sd.p);
+    bool merged = false;
+    for (Group& g : groups)
+      if ((g.p - p).norm() < 10.0) {
+        g.numbers.push_back(sd.number);
+        merged = true;
+        break;
+      }
+    if (!merged) groups.push_back({p, {sd.number}});
+  }
+  struct Rect {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Rect> taken;
+  for (const Group& g : groups) {
+    out += "<g class=\"stall\"><circle cx=\"" + num(g.p.x()) + "\" cy=\"" + num(g.p.y()) + "\" r=\"5.5\" fill=\"" +
+           kStallColour + "\" fill-opacity=\"0.25\" stroke=\"" + kStallColour + "\" stroke-width=\"1.8\"/>";
+    const std::string label = number_list(g.numbers);
+    const double lw = text_width(label, 12) * 1.1, lh = 12;
+    // candidate places: right-above, left-above, right-below, left-below, then farther out
+    const std::array<std::array<double, 2>, 8> offsets = {{{8, -8}, {-8 - lw, -8}, {8, 8 + lh}, {-8 - lw, 8 + lh},
+                                                           {8, -20}, {-8 - lw, -20}, {8, 20 + lh}, {-8 - lw, 20 + lh}}};
+    Rect best{g.p.x() + 8, g.p.y() - 8 - lh, g.p.x() + 8 + lw, g.p.y() - 8};
+    for (const auto& off : offsets) {
+      const Rect r{g.p.x() + off[0], g.p.y() + off[1] - lh, g.p.x() + off[0] + lw, g.p.y() + off[1]};
+      const bool inside = r.x0 >= v.fx + 2 && r.x1 <= v.fx + v.fw - 2 && r.y0 >= v.fy + 2 && r.y1 <= v.fy + v.fh - 2;
+      bool free = inside;
+      for (const Rect& t : taken)
+        if (r.x0 < t.x1 && t.x0 < r.x1 && r.y0 < t.y1 && t.y0 < r.y1) free = false;
+      if (free) {
+        best = r;
+        break;
+      }
+    }
+    taken.push_back(best);
+    out += "<text class=\"stall-label\" x=\"" + num(best.x0) + "\" y=\"" + num(best.y1 - 1) +
+           "\" font-size=\"12\" font-weight=\"bold\" fill=\"" + kStallColour +
+           "\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" paint-order=\"stroke\">" +
+           escape(label) + "</text></g>\n";
+  }
+}
+
+// The frame's outline, its ticks and tick labels (cm), the axis names.
+void draw_axes(std::string& out, const View& v, double tick) {
+  const double s = v.s;
+  out += "<rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) +
+         "\" fill=\"none\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+  std::string d, labels;
+  const double yb = v.fy + v.fh;
+  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+    const double px = v.fx + (k * tick - v.u0) * s;
+    path_cmd(d, 'M', px, yb);
+    d += "v4";
+    labels += "<text x=\"" + num(px) + "\" y=\"" + num(yb + 15) + "\" text-anchor=\"middle\">" +
+              cm_label(k * tick, tick) + "</text>";
+  }
+  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+    const double py = v.fy + (v.v1 - k * tick) * s;
+    path_cmd(d, 'M', v.fx, py);
+    d += "h-4";
+    labels += "<text x=\"" + num(v.fx - 6) + "\" y=\"" + num(py + 3.5) + "\" text-anchor=\"end\">" +
+              cm_label(k * tick, tick) + "</text>";
+  }
+  out += "<path d=\"" + d + "\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+  out += "<g class=\"ticks\" font-size=\"10\" fill=\"#444444\">" + labels + "</g>\n";
+  const double ax = v.fx + 0.5 * v.fw, ay = yb + 31;
+  out += "<text x=\"" + num(ax) + "\" y=\"" + num(ay) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\">" +
+         std::string(axis_name(v.u)) + " (cm)</text>\n";
+  const double lx = v.fx - 34, ly = v.fy + 0.5 * v.fh;
+  out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\" transform=\"rotate(-90 " +
+         num(lx) + " " + num(ly) + ")\">" + std::string(axis_name(v.v)) + " (cm)</text>\n";
+}
+
+// One view, back to front: header, grid, scene, robot, the outlines of obstacles in front of
+// it, path, targets, stalls (clipped to the frame), then the frame and its axes.
+void draw_view(std::string& out, const View& v, const Robot& robot, const Picture& picture, const Box3& focus,
+               double tick, const std::string& uid) {
+  out += "<g class=\"view\" id=\"view-" + v.key + "\">\n";
+  draw_view_header(out, v, tick);
+  out += "<g clip-path=\"url(#clip-" + v.key + "-" + uid + ")\">\n";
+  draw_grid(out, v, tick);
+  const SceneOrder so = draw_scene(out, v, picture.obstacles, focus, robot.planar);
+  draw_robot(out, v, robot, picture.postures);
+  draw_front_outlines(out, v, picture.obstacles, so);
+  draw_path(out, v, picture.trace);
+  draw_targets(out, v, picture.targets);
+  draw_stalls(out, v, picture.stalls);
+  out += "</g>\n";  // clipped content
+  draw_axes(out, v, tick);
+  out += "</g>\n";  // view
+}
+
+// The legend: a swatch and a label per item.
+void draw_legend(std::string& out, const std::vector<LegendItem>& legend, const std::vector<Placed>& placed, double legend_y) {
+  out += "<g class=\"legend\" font-size=\"" + num(kLegendFont) + "\" fill=\"#222222\">\n";
   for (size_t i = 0; i < legend.size(); ++i) {
     const double lx = placed[i].x, ly = legend_y + placed[i].y, cy = ly + 9;
     const std::string& kind = legend[i].kind;
-    const double x0 = lx + 2, x1 = lx + swatch_w - 2;
+    const double x0 = lx + 2, x1 = lx + kSwatchW - 2;
     if (kind == "start" || kind == "end" || kind == "waypoint") {
       const Rgb c = kind == "start" ? kStartColour : kind == "end" ? kEndColour : kMidColour;
       const std::string fill = hex(kind == "waypoint" ? c : mix(c, kWhite, 0.30));
@@ -966,9 +1098,58 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
       out += "<rect x=\"" + num(x0) + "\" y=\"" + num(cy - 6) + "\" width=\"" + num(x1 - x0) + "\" height=\"12\" fill=\"" +
              kObstacleFill + "\" stroke=\"" + kObstacleStroke + "\" stroke-width=\"1\"/>";
     }
-    out += "<text x=\"" + num(lx + swatch_w + 6) + "\" y=\"" + num(cy + 4) + "\">" + escape(legend[i].label) + "</text>\n";
+    out += "<text x=\"" + num(lx + kSwatchW + 6) + "\" y=\"" + num(cy + 4) + "\">" + escape(legend[i].label) + "</text>\n";
   }
-  out += "</g>\n</svg>\n";
+  out += "</g>\n";
+}
+
+// An id suffix so that several pictures inlined in one HTML page keep their clip paths apart.
+std::string picture_uid(const std::string& title, const std::string& stats, double width, double height) {
+  std::uint32_t h = 2166136261u;
+  auto hash = [&h](std::string_view sv) {
+    for (unsigned char c : sv) h = (h ^ c) * 16777619u;
+  };
+  hash(title);
+  hash(stats);
+  hash(num(width) + num(height));
+  return fmt("%08x", h);
+}
+
+}  // namespace
+
+// The stages: what is drawn, the world window, the views and their layout, the legend, then
+// the page, view by view.
+std::string render_svg(const CollisionModel& world, const PlanProblem& problem, const PlanResult& result,
+                       const SvgOptions& options) {
+  const Robot& robot = world.robot();
+  const KinematicModel& model = robot.model;
+  int ee = goal_frame(model, problem.goal.frame);
+  if (ee < 0 || ee >= model.num_frames()) ee = model.num_frames() - 1;
+
+  const Picture picture = what_is_drawn(world, problem, result, options, ee);
+  const Box3 focus = focus_box(robot, picture);
+  const Box3 window = world_window(focus, picture.obstacles);
+
+  std::vector<View> views = choose_views(robot.planar);
+  const Scale scale = view_scale(views, window, options);
+  const std::string title = options.title.empty() ? robot.name : options.title;
+  const std::string stats = stats_line(model, problem, result);
+  const Row row = layout_views(views, window, scale);
+  const double width = page_width(views, row.width, title, stats);
+
+  const std::vector<LegendItem> legend = legend_items(picture);
+  const std::vector<Placed> placed = place_legend(legend, width);
+  const double legend_y = kMargin + kTitleH + row.height + 10.0;
+  const double legend_h = placed.empty() ? 0.0 : placed.back().y + kLegendRowH;
+  const double height = legend_y + legend_h + kMargin;
+  const std::string uid = picture_uid(title, stats, width, height);
+
+  std::string out;
+  out.reserve(64 * 1024);
+  draw_page_header(out, width, height, title, stats, views, uid);
+  for (const View& v : views) draw_view(out, v, robot, picture, focus, scale.tick, uid);
+  draw_legend(out, legend, placed, legend_y);
+  out += "</svg>\n";
   return out;
 }
 

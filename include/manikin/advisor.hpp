@@ -1,0 +1,99 @@
+// The automatic and scripted advisors a stalled SOO run can ask (the Advisor interface is in
+// plan.hpp). A person (the studio) or a motion-capture stream are advisors too; they answer
+// later and drive a SooPlanner directly.
+#pragma once
+
+#include "manikin/plan.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace manikin {
+
+// Interventions given in the scenario or on the command line: "on the n-th stall do X".
+struct ScriptedAction {
+  int on_stall = 1;              // 1-based
+  Intervention action;
+};
+class ScriptedAdvisor : public Advisor {
+ public:
+  explicit ScriptedAdvisor(std::vector<ScriptedAction> actions) : actions_(std::move(actions)) {}
+  std::string name() const override { return "script"; }
+  Intervention advise(const StallContext& stall) override;
+
+ private:
+  std::vector<ScriptedAction> actions_;
+};
+
+// Automatic step-length schedule: on each stall try the next factor times the original step.
+class StepScheduleAdvisor : public Advisor {
+ public:
+  explicit StepScheduleAdvisor(std::vector<double> factors = {0.75, 1.25, 0.5, 1.5, 0.6, 0.4, 2.0})
+      : factors_(std::move(factors)) {}
+  std::string name() const override { return "step-schedule"; }
+  Intervention advise(const StallContext& stall) override;
+
+ private:
+  std::vector<double> factors_;
+  double base_step_ = 0.0;
+  size_t next_ = 0;
+};
+
+// Tries its advisors in order; the first one that gives help wins. Holds them (add) or only
+// refers to them (add_ref: an advisor someone else owns, such as the studio's person).
+class ChainAdvisor : public Advisor {
+ public:
+  void add(std::unique_ptr<Advisor> a) {
+    advisors_.push_back(a.get());
+    owned_.push_back(std::move(a));
+  }
+  void add_ref(Advisor& a) { advisors_.push_back(&a); }
+  bool empty() const { return advisors_.empty(); }
+  std::string name() const override;
+  Intervention advise(const StallContext& stall) override;
+
+ private:
+  std::vector<Advisor*> advisors_;
+  std::vector<std::unique_ptr<Advisor>> owned_;
+};
+
+// Stall numbers counted from `offset`: in a sequence of tasks "on_stall: 3" means the third
+// stall of the whole sequence, whichever task it falls in.
+class OffsetAdvisor : public Advisor {
+ public:
+  OffsetAdvisor(Advisor& inner, int offset) : inner_(inner), offset_(offset) {}
+  std::string name() const override { return inner_.name(); }
+  Intervention advise(const StallContext& stall) override {
+    StallContext s = stall;
+    s.stall_index += offset_;
+    return inner_.advise(s);
+  }
+
+ private:
+  Advisor& inner_;
+  int offset_;
+};
+
+// Automatic escape through OMPL: RRT-Connect from the trapped posture to a collision-free
+// posture closer to the target (inverse-kinematics solutions at the target, and samples from
+// which plain SOO reaches), returned as a joint-space guide. Over the stalled run's joints
+// (StallContext::options->active_dofs): the others keep the trapped posture's values. Honours
+// the run's stop condition (StallContext::stop). Defined in src/plan/escape.cpp.
+struct EscapeOptions {
+  double time_limit = 1.0;      // s per escape
+  int goal_samples = 12;        // IK / sampled goal postures offered to RRT-Connect
+  unsigned seed = 1;
+};
+class EscapeAdvisor : public Advisor {
+ public:
+  explicit EscapeAdvisor(EscapeOptions options = {}) : options_(options) {}
+  std::string name() const override { return "rrtconnect-escape"; }
+  Intervention advise(const StallContext& stall) override;
+
+ private:
+  EscapeOptions options_;
+  unsigned calls_ = 0;
+};
+
+}  // namespace manikin

@@ -1,0 +1,74 @@
+// Words for messages: the closest of a list of names to a misspelt one ("did you mean ...?"),
+// used wherever a user's name is checked against known ones (scenario keys, planners, joints).
+#pragma once
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace manikin {
+
+inline std::string join_words(const std::vector<std::string>& words, const std::string& sep = ", ") {
+  std::string out;
+  for (size_t i = 0; i < words.size(); ++i) out += (i ? sep : "") + words[i];
+  return out;
+}
+
+// Optimal string alignment distance (Levenshtein plus adjacent transpositions).
+inline size_t edit_distance(const std::string& a, const std::string& b) {
+  const size_t n = a.size(), m = b.size();
+  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
+  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (size_t i = 1; i <= n; ++i)
+    for (size_t j = 1; j <= m; ++j) {
+      const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+inline std::string lowercase(std::string s) {
+  for (char& c : s)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return s;
+}
+
+// The candidate closest to `word`, if it is close enough to be a plausible typo.
+inline std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
+  if (word.size() > 64) return std::nullopt;
+  std::optional<std::string> best;
+  size_t best_d = std::numeric_limits<size_t>::max();
+  const std::string w = lowercase(word);
+  for (const std::string& c : candidates) {
+    const size_t d = edit_distance(w, lowercase(c));
+    const size_t limit = c.size() >= 8 ? 3 : 2;
+    if (d <= limit && d < c.size() && d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+// " (did you mean 'x'?)" or " (expected one of: a, b, c)".
+inline std::string suggestion(const std::string& word, const std::vector<std::string>& candidates) {
+  if (auto c = closest(word, candidates)) return " (did you mean '" + *c + "'?)";
+  return " (expected one of: " + join_words(candidates) + ")";
+}
+
+// A user's text cut to 40 characters on one line, for messages.
+inline std::string shorten(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (out.size() >= 40) return out + "...";
+    out += (c == '\n' || c == '\t' || c == '\r') ? ' ' : c;
+  }
+  return out;
+}
+
+}  // namespace manikin
