@@ -28,10 +28,15 @@ void expect_close(double got, double want, const std::string& what) {
   EXPECT_NEAR(got, want, 1e-12 * std::max(1.0, std::abs(want))) << what;
 }
 
-class Example : public ::testing::TestWithParam<nlohmann::json> {};
+const nlohmann::json& all_runs() {
+  static const nlohmann::json runs = expectations()["runs"];
+  return runs;
+}
+
+class Example : public ::testing::TestWithParam<int> {};
 
 TEST_P(Example, SameOutcomeAsBefore) {
-  const nlohmann::json& e = GetParam();
+  const nlohmann::json& e = all_runs()[static_cast<size_t>(GetParam())];
   const std::string file = e["file"];
   if (e["needs_shared_data"].get<bool>() && !fs::exists(root + "/../shared/data/scenes"))
     GTEST_SKIP() << "the shared data folder ../shared/data/scenes is absent: " << file << " not planned";
@@ -72,14 +77,14 @@ TEST_P(Example, SameOutcomeAsBefore) {
   }
 }
 
-std::vector<nlohmann::json> runs() {
-  std::vector<nlohmann::json> out;
-  for (const auto& r : expectations()["runs"]) out.push_back(r);
+std::vector<int> runs() {
+  std::vector<int> out;
+  for (size_t i = 0; i < all_runs().size(); ++i) out.push_back(static_cast<int>(i));
   return out;
 }
 
-std::string name_of(const ::testing::TestParamInfo<nlohmann::json>& info) {
-  std::string s = info.param["label"];
+std::string name_of(const ::testing::TestParamInfo<int>& info) {
+  std::string s = all_runs()[static_cast<size_t>(info.param)]["label"];
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return s;

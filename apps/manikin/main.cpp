@@ -359,6 +359,7 @@ int run_pose(const PoseArgs& a) {
 struct EvaluateArgs {
   std::string file, out, members;
   bool json = false;
+  int threads = 0;
 };
 
 int run_evaluate(const EvaluateArgs& a) {
@@ -381,7 +382,7 @@ int run_evaluate(const EvaluateArgs& a) {
     CollisionModel world(s.robot, s.scene, s.collision);
     check_scenario_world(s, world);
   }
-  const Evaluation e = evaluate(s, members);
+  const Evaluation e = evaluate(s, members, a.threads);
   const std::string json_text = format_json(evaluation_to_json(e));
   const std::string html = evaluation_report_html(e);
   if (!write_outputs(dir, {{"evaluation.json", json_text}, {"report.html", html}})) return 1;
@@ -501,6 +502,10 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("--members", evaluate_args.members,
                            "members to evaluate, ';'-separated: \"female P5; female P95\" (default: the "
                            "scenario's evaluation.members, or its own member)");
+  evaluate_cmd->add_option("--threads", evaluate_args.threads,
+                           "threads for members, the population and the accessibility strategies (default: all "
+                           "cores; 1: one after another; the numbers are the same)")
+      ->check(CLI::Range(0, 1024));
   evaluate_cmd->add_flag("--json", evaluate_args.json, "print evaluation.json instead of the summary");
 
   ExportArgs export_args;

@@ -82,7 +82,9 @@ struct Evaluation {
 
 // Evaluates the scenario for its evaluation.members (or its own member). `members` overrides
 // that list when not empty. Throws InputError on bad input.
-Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members = {});
+// Members, the population and the accessibility strategies run in parallel on at most
+// `threads` threads (0: all cores; 1: serially); the numbers are the same either way.
+Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members = {}, int threads = 0);
 
 // evaluation.json (SI units: m, rad, s, N m, %).
 nlohmann::json evaluation_to_json(const Evaluation& e);

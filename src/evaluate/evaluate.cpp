@@ -496,7 +496,7 @@ void member_warnings(MemberReport& r) {
 // One member, stage by stage, on the design's shared scene geometry (collision) and visibility
 // scene. Runs in parallel with the other members: it writes only its own report and workspaces.
 MemberReport evaluate_member(const Scenario& s, const std::string& label, const std::shared_ptr<const SceneGeometry>& scene,
-                             const std::shared_ptr<const VisibilityScene>& visibility_scene) {
+                             const std::shared_ptr<const VisibilityScene>& visibility_scene, int threads) {
   MemberReport r;
   describe_member(s, label, r);
   const std::unique_ptr<CollisionModel> world_ptr = make_world(s, scene);
@@ -525,6 +525,7 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
   if (vis) visibility_over_timeline(*vis, r.timeline, r);
 
   AccessibilityOptions ao = accessibility_options(s.evaluation);
+  ao.threads = threads;
   for (size_t i = 0; i < s.tasks.size(); ++i) r.tasks.push_back(task_report(s, i, r, vis.get(), phys, pdata, ao, scene));
   member_warnings(r);
   return r;
@@ -532,7 +533,7 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
 
 }  // namespace
 
-Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members_in) {
+Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members_in, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   Evaluation e;
   e.scenario = scenario.name;
@@ -555,12 +556,12 @@ Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& me
   std::vector<MemberPlan> plans;
   parallel_for(members.size() + (scenario.manikin ? 1 : 0), [&](size_t m) {
     if (m == members.size()) {
-      plans = plan_population(scenario, population, scene);
+      plans = plan_population(scenario, population, scene, threads);
       return;
     }
     const Scenario s = members[m].empty() ? scenario : scenario_for_member(scenario, members[m]);
-    e.members[m] = evaluate_member(s, members[m].empty() ? s.robot.name : members[m], scene, visibility_scene);
-  });
+    e.members[m] = evaluate_member(s, members[m].empty() ? s.robot.name : members[m], scene, visibility_scene, threads);
+  }, threads);
   // Who in the population gets there at all: the whole sequence planned for each member, from
   // the scenario's start, with its planner and then (if that was plain SOO and fell short)
   // with the automatic escape; a task counts as reached by a member when that member's plan
