@@ -47,6 +47,12 @@ class KinematicModel {
   const Pose& base() const { return base_; }
   const Frame& base_frame() const { return base_frame_; }
   int end_effector() const { return end_effector_; }
+  // `frame`, or the end effector (the last frame when none is named) when frame is -1: the one
+  // place that resolves "the default end effector".
+  int frame_or_end_effector(int frame) const {
+    if (frame >= 0) return frame;
+    return end_effector_ >= 0 ? end_effector_ : num_frames() - 1;
+  }
   int dof_of_frame(int frame) const { return frame_dof_[frame]; }   // -1 for fixed frames
   int frame_of_dof(int dof) const { return dof_frame_[dof]; }
   int frame_index(const std::string& name) const;                   // -1 when absent

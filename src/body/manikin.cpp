@@ -373,9 +373,9 @@ VecX manikin_posture(const KinematicModel& model, const std::string& name) {
     throw std::invalid_argument("unknown manikin posture '" + name + "'");
   VecX q = VecX::Zero(model.num_dof());
   auto set = [&](const std::string& joint, double deg) {
-    const int f = model.frame_index(joint);
-    if (f < 0 || model.dof_of_frame(f) < 0) throw std::invalid_argument("not a manikin: no joint '" + joint + "'");
-    q[model.dof_of_frame(f)] = deg * pi / 180.0;
+    const int d = model.dof_index(joint);
+    if (d < 0) throw std::invalid_argument("not a manikin: no joint '" + joint + "'");
+    q[d] = deg * pi / 180.0;
   };
   const bool sitting = name == "sitting";
   for (const char* side : {"r_", "l_"}) {

@@ -8,7 +8,6 @@
 
 #include <atomic>
 #include <bit>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -38,9 +37,15 @@ std::pair<Geometry, Frame> link_geometry(const LinkShape& s) {
   return {nullptr, offset};
 }
 
+// Frames a and b are equal bit for bit (without a call to memcmp, and without a branch per
+// number).
 bool same_bits(const Frame& a, const Frame& b) {
-  return std::memcmp(a.R.data(), b.R.data(), sizeof(double) * 9) == 0 &&
-         std::memcmp(a.p.data(), b.p.data(), sizeof(double) * 3) == 0;
+  std::uint64_t diff = 0;
+  for (int k = 0; k < 9; ++k)
+    diff |= std::bit_cast<std::uint64_t>(a.R.data()[k]) ^ std::bit_cast<std::uint64_t>(b.R.data()[k]);
+  for (int k = 0; k < 3; ++k)
+    diff |= std::bit_cast<std::uint64_t>(a.p.data()[k]) ^ std::bit_cast<std::uint64_t>(b.p.data()[k]);
+  return diff == 0;
 }
 
 // Places every link at the frames of data.kin: the pose of its FCL shape, the box FCL would
@@ -208,16 +213,30 @@ bool frames_collide(const CollisionModel& model, CollisionData& data, const VecX
   const bool have_ref = D.ref_model == M.id;
   if (mark_moved(model, data, have_ref ? &D.ref_q : nullptr, q)) ++data.partial_checks;
   const int nl = static_cast<int>(D.links.size());
-  char* hit = D.hit.data();
+  double* sep = D.sep.data();
   for (int i = 0; i < nl; ++i) {
     if (!D.moved[i]) continue;
-    overlaps(D.bounds, i, S.bounds, hit);
+    separations(D.bounds, i, S.all, sep);
+    if (sep[0] > 0.0) continue;  // outside the box around all obstacles
+    separations(D.bounds, i, S.bounds, sep);
     for (size_t o = 0; o < no; ++o)
-      if (hit[o] && link_obstacle_collides(model, data, i, o)) return true;
+      if (sep[o] <= 0.0 && link_obstacle_collides(model, data, i, o)) return true;
   }
-  if (model.options().self_collision)
-    for (const auto& [a, b] : M.self_pairs)
-      if (((D.moved[a] | D.moved[b]) & D.bounds.overlap(a, b)) && links_collide(model, data, a, b)) return true;
+  if (model.options().self_collision) {
+    // Each moved link against all links at once (one loop without branches), then the self
+    // pairs among those whose boxes overlap: each pair once (the other link unmoved, or after
+    // this one), and in the pair's own order, as FCL was asked before.
+    double* link_sep = D.link_sep.data();
+    for (int i = 0; i < nl; ++i) {
+      if (!D.moved[i]) continue;
+      separations(D.bounds, i, D.bounds, link_sep);
+      const char* pair = &M.self_pair[static_cast<size_t>(i) * nl];
+      for (int j = 0; j < nl; ++j)
+        if ((link_sep[j] <= 0.0) & (pair[j] != 0) && (j > i || !D.moved[j]) &&
+            links_collide(model, data, std::min(i, j), std::max(i, j)))
+          return true;
+    }
+  }
   D.ref_q = q;
   D.ref_model = M.id;
   return false;
@@ -486,6 +505,9 @@ CollisionModel::CollisionModel(Robot robot, std::shared_ptr<const SceneGeometry>
                                      std::make_pair(b, a)) != robot_.allowed_contacts.end();
       if (!allowed) impl_->self_pairs.emplace_back(a, b);
     }
+  impl_->self_pair.assign(static_cast<size_t>(nl) * nl, 0);
+  for (const auto& [a, b] : impl_->self_pairs)
+    impl_->self_pair[static_cast<size_t>(a) * nl + b] = impl_->self_pair[static_cast<size_t>(b) * nl + a] = 1;
 
   // Sweep radius of each degree of freedom: the farthest any link point can be from that
   // joint's origin, bounded by the chain of constant offsets (and prismatic travel) down to the
@@ -552,7 +574,8 @@ CollisionData::CollisionData(const CollisionModel& model)
   impl_->links.resize(nl);
   impl_->bounds.resize(nl);
   impl_->placed_frame.resize(nl);
-  impl_->hit.resize(model.scene_geometry()->impl().objects.size());
+  impl_->sep.resize(std::max<size_t>(1, model.scene_geometry()->impl().objects.size()));
+  impl_->link_sep.resize(nl);
 }
 CollisionData::~CollisionData() = default;
 CollisionData::CollisionData(CollisionData&&) noexcept = default;

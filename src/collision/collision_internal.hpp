@@ -49,21 +49,29 @@ struct BoundsArray {
       c[3 + k][i] = b.hi[k];
     }
   }
-  bool overlap(size_t i, size_t j) const {
-    return c[0][i] <= c[3][j] && c[0][j] <= c[3][i] && c[1][i] <= c[4][j] && c[1][j] <= c[4][i] &&
-           c[2][i] <= c[5][j] && c[2][j] <= c[5][i];
+  // The largest gap between boxes i and j along an axis: positive when they do not overlap.
+  // (For finite numbers, x - y > 0 exactly when x > y.) Written with max and no branch.
+  double separation(size_t i, size_t j) const {
+    const double gx = std::max(c[0][i] - c[3][j], c[0][j] - c[3][i]);
+    const double gy = std::max(c[1][i] - c[4][j], c[1][j] - c[4][i]);
+    const double gz = std::max(c[2][i] - c[5][j], c[2][j] - c[5][i]);
+    return std::max(gx, std::max(gy, gz));
   }
 };
 
-// hit[o] = box i of `a` overlaps box o of `b`, for every o.
-inline void overlaps(const BoundsArray& a, size_t i, const BoundsArray& b, char* hit) {
+// sep[o] = the separation of box i of `a` and box o of `b` (see BoundsArray::separation), for
+// every o.
+inline void separations(const BoundsArray& a, size_t i, const BoundsArray& b, double* sep) {
   const double lx = a.c[0][i], ly = a.c[1][i], lz = a.c[2][i], hx = a.c[3][i], hy = a.c[4][i], hz = a.c[5][i];
   const double *blx = b.c[0].data(), *bly = b.c[1].data(), *blz = b.c[2].data();
   const double *bhx = b.c[3].data(), *bhy = b.c[4].data(), *bhz = b.c[5].data();
   const size_t n = b.c[0].size();
-  for (size_t o = 0; o < n; ++o)
-    hit[o] = static_cast<char>((lx <= bhx[o]) & (blx[o] <= hx) & (ly <= bhy[o]) & (bly[o] <= hy) & (lz <= bhz[o]) &
-                               (blz[o] <= hz));
+  for (size_t o = 0; o < n; ++o) {
+    const double gx = std::max(lx - bhx[o], blx[o] - hx);
+    const double gy = std::max(ly - bhy[o], bly[o] - hy);
+    const double gz = std::max(lz - bhz[o], blz[o] - hz);
+    sep[o] = std::max(gx, std::max(gy, gz));
+  }
 }
 
 // fcl::AABB::overlap, inline (FCL's is compiled into the library, a call per test).
@@ -225,8 +233,10 @@ struct SceneGeometry::Impl {
   // collision and clearance shortcuts.
   std::vector<const fcl::BVHModel<fcl::OBBRSSd>*> mesh;
   // The exact world bounding box of each obstacle (FCL's, objects[i]->getAABB(), is loose for
-  // a turned box), for culling collision tests.
+  // a turned box), for culling collision tests; and the box around them all (a link outside it
+  // needs no look at the obstacles one by one).
   BoundsArray bounds;
+  BoundsArray all;  // one box
   // Box obstacles (is_box), and the bounding boxes of convex meshes (bound_box non-null), as
   // oriented boxes for the exact capsule tests.
   std::vector<char> is_box;
@@ -244,7 +254,8 @@ struct CollisionModel::Impl {
   std::vector<Vec3> seg_a, seg_b;
   std::vector<double> seg_radius;
   std::vector<Vec3> box_half;  // box links: half sizes
-  std::vector<std::pair<int, int>> self_pairs;
+  std::vector<std::pair<int, int>> self_pairs;  // (a, b), a < b
+  std::vector<char> self_pair;  // self_pair[a * links + b]: (a, b) or (b, a) is a self pair
   // dof_links[k * link_words + w]: bit b of word w set when dof k moves link 64 w + b (the
   // link's frame is distal to dof k's frame).
   std::vector<std::uint64_t> dof_links;
@@ -284,7 +295,8 @@ struct CollisionData::Impl {
   std::vector<char> moved;         // per link: moved relative to the reference (scratch)
   std::vector<char> motion_moved;  // per link: moved by the motion being checked (scratch)
   std::vector<std::uint64_t> moved_words;  // scratch for those (see CollisionModel::Impl::dof_links)
-  std::vector<char> hit;           // per obstacle: bounding boxes overlap (scratch)
+  std::vector<double> sep;         // per obstacle: bounding-box separation (scratch)
+  std::vector<double> link_sep;    // per link: the same (scratch)
   struct Candidate {  // an obstacle whose clearance needs a distance query (scratch)
     double bound;
     int obstacle;

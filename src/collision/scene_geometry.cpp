@@ -110,6 +110,14 @@ SceneGeometry::SceneGeometry(Scene scene) : scene_(std::move(scene)), impl_(std:
     S.bound_box.push_back(std::move(bound));
     S.bound_box_shape.push_back(bound_shape);
   }
+  Bounds all{Vec3::Constant(1e300), Vec3::Constant(-1e300)};  // (no obstacle: overlaps nothing)
+  for (const Obstacle& o : scene_.obstacles) {
+    const Bounds b = obstacle_bounds(o);
+    all.lo = all.lo.cwiseMin(b.lo);
+    all.hi = all.hi.cwiseMax(b.hi);
+  }
+  S.all.resize(1);
+  S.all.set(0, all);
 }
 
 SceneGeometry::~SceneGeometry() = default;

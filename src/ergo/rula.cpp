@@ -183,8 +183,7 @@ struct Dofs {
 
 Dofs resolve(const KinematicModel& m) {
   auto dof = [&](const std::string& name) {
-    const int f = m.frame_index(name);
-    const int d = f < 0 ? -1 : m.dof_of_frame(f);
+    const int d = m.dof_index(name);
     if (d < 0) throw std::invalid_argument("RULA: the model has no joint '" + name + "' (not a manikin)");
     return d;
   };

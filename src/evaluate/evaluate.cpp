@@ -137,10 +137,10 @@ struct Channel {
 std::vector<Channel> manikin_channels(const KinematicModel& model) {
   std::vector<Channel> out;
   auto add = [&](const std::string& dof_name, const std::string& prefix, JointAction pos, JointAction neg) {
-    const int f = model.frame_index(dof_name);
-    if (f < 0 || model.dof_of_frame(f) < 0) return;
-    out.push_back({prefix + joint_action_name(pos), model.dof_of_frame(f), true, pos});
-    out.push_back({prefix + joint_action_name(neg), model.dof_of_frame(f), false, neg});
+    const int dof = model.dof_index(dof_name);
+    if (dof < 0) return;
+    out.push_back({prefix + joint_action_name(pos), dof, true, pos});
+    out.push_back({prefix + joint_action_name(neg), dof, false, neg});
   };
   for (const char* side : {"r_", "l_"})
     for (const ActionPair& a : kActions) add(std::string(side) + a.dof, side, a.positive, a.negative);
@@ -187,7 +187,7 @@ void describe_member(const Scenario& s, const std::string& label, MemberReport& 
     r.stature = m.stature;
     r.mass = m.weight;
   }
-  for (int k = 0; k < model.num_dof(); ++k) r.joints.push_back(model.joint(model.frame_of_dof(k)).name);
+  r.joints = model.dof_names();
 }
 
 bool start_collides(const Scenario& s, const CollisionModel& world) {

@@ -36,7 +36,7 @@ IkResult solve_ik(const KinematicModel& model, KinematicData& data, int frame, c
                   const std::vector<int>* active_dofs) {
   const int n = model.num_dof();
   assert(seed.size() == n);
-  if (frame < 0) frame = model.end_effector() >= 0 ? model.end_effector() : model.num_frames() - 1;
+  frame = model.frame_or_end_effector(frame);
   assert(frame < model.num_frames());
   if (static_cast<int>(data.frames.size()) != model.num_frames()) data = KinematicData(model);
 

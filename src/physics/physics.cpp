@@ -94,7 +94,7 @@ void set_state(const PhysicsModel::Impl& M, mjData* d, const VecX& q, const VecX
 }
 
 int load_frame(const PhysicsModel::Impl& M, const HandLoad& load) {
-  const int f = load.frame < 0 ? M.robot.model.end_effector() : load.frame;
+  const int f = M.robot.model.frame_or_end_effector(load.frame);
   if (f < 0 || f >= M.robot.model.num_frames()) throw std::invalid_argument("hand load: no frame " + std::to_string(f));
   return f;
 }

@@ -11,10 +11,7 @@ double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
-int goal_frame(const KinematicModel& model, int frame) {
-  if (frame >= 0) return frame;
-  return model.end_effector() >= 0 ? model.end_effector() : model.num_frames() - 1;
-}
+int goal_frame(const KinematicModel& model, int frame) { return model.frame_or_end_effector(frame); }
 
 GoalError goal_error(const Goal& goal, const Frame& f) {
   GoalError e;
