@@ -433,8 +433,14 @@ void hold_endurance(const Task& t, const VecX& q_end, const MemberReport& r, con
 
 // Task i: its outcome, visibility at the working posture, hold endurance, accessibility from
 // its start posture, RULA maximum, and its warnings (appended to r.warnings).
+// Where task i starts in the member's plan (its accessibility is counted from there).
+const VecX& task_start_posture(const Scenario& s, const PlanResult& plan, size_t i) {
+  const TaskOutcome* o = i < plan.tasks.size() ? &plan.tasks[i] : nullptr;
+  return o ? plan.path[static_cast<size_t>(std::max(0, o->first_waypoint))] : s.start;
+}
+
 TaskReport task_report(const Scenario& s, size_t i, MemberReport& r, MemberVisibility* vis, const PhysicsModel& phys,
-                       PhysicsData& pdata, AccessibilityOptions& ao, const std::shared_ptr<const SceneGeometry>& scene) {
+                       PhysicsData& pdata, AccessibilityResult access) {
   const EvaluationSpec& spec = s.evaluation;
   const Timeline& tl = r.timeline;
   const Task& t = s.tasks[i];
@@ -451,7 +457,6 @@ TaskReport task_report(const Scenario& s, size_t i, MemberReport& r, MemberVisib
   tr.start = i < tl.task_start.size() ? tl.task_start[i] : 0.0;
   tr.end = i < tl.task_end.size() ? tl.task_end[i] : tr.start;
   const VecX& q_end = tr.attempted ? r.plan.path[static_cast<size_t>(o->last_waypoint)] : s.start;
-  const VecX& q_begin = o ? r.plan.path[static_cast<size_t>(std::max(0, o->first_waypoint))] : s.start;
   if (vis && (t.kind == Task::Kind::look || !spec.visibility_component.empty()) && tr.attempted) {
     const VisibilityResult v = visibility(vis->model, vis->data, q_end, vis->target, vis->options);
     tr.visibility_optimal = v.optimal_percent;
@@ -465,8 +470,7 @@ TaskReport task_report(const Scenario& s, size_t i, MemberReport& r, MemberVisib
                            fmt(tr.hold_endurance) + " s of " + tr.hold_limiting);
   }
   // Accessibility from the task's start posture (the population share: see evaluate()).
-  ao.members.clear();
-  tr.access = evaluate_accessibility(s, i, q_begin, ao, scene);
+  tr.access = std::move(access);
   if (!r.rula.grand.empty())
     for (size_t k = 0; k < tl.time.size(); ++k)
       if (tl.task[k] == static_cast<int>(i)) tr.rula_max = std::max(tr.rula_max, r.rula.grand[k]);
@@ -507,26 +511,43 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
   }
   plan_and_picture(s, label, world, r);
 
-  std::vector<TaskMotion> motions;
-  r.timeline = build_timeline(s, world, r.plan, motions);
+  // Two branches side by side: the motion's dynamics and ergonomics (timeline, MuJoCo, fatigue,
+  // RULA, visibility), and the accessibility of each task, which needs only the plan (each task's
+  // strategies in parallel again). Each writes only its own results.
+  std::vector<AccessibilityResult> access(s.tasks.size());
+  std::unique_ptr<PhysicsModel> phys;
+  std::unique_ptr<PhysicsData> pdata;
+  std::unique_ptr<MemberVisibility> vis;
+  parallel_for(
+      2,
+      [&](size_t branch) {
+        if (branch == 1) {
+          AccessibilityOptions ao = accessibility_options(s.evaluation);
+          ao.threads = threads;
+          parallel_for(
+              s.tasks.size(),
+              [&](size_t i) { access[i] = evaluate_accessibility(s, i, task_start_posture(s, r.plan, i), ao, scene); },
+              threads);
+          return;
+        }
+        std::vector<TaskMotion> motions;
+        r.timeline = build_timeline(s, world, r.plan, motions);
+        phys = std::make_unique<PhysicsModel>(s.robot, s.scene);
+        pdata = std::make_unique<PhysicsData>(*phys);
+        r.torque = joint_torques(*phys, *pdata, r.timeline);
+        r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+        if (s.manikin) {
+          fatigue_channels(s, member_from_description(s.manikin->member), r);
+          r.rula = rula_over_timeline(s, r.timeline);
+        }
+        // Visibility: the component of each look (or the scenario's), per frame and at the end.
+        vis = member_visibility(s, visibility_scene);
+        if (vis) visibility_over_timeline(*vis, r.timeline, r);
+      },
+      threads);
 
-  PhysicsModel phys(s.robot, s.scene);
-  PhysicsData pdata(phys);
-  r.torque = joint_torques(phys, pdata, r.timeline);
-  r.replay_summary = replay_motions(s, phys, pdata, motions);
-
-  if (s.manikin) {
-    fatigue_channels(s, member_from_description(s.manikin->member), r);
-    r.rula = rula_over_timeline(s, r.timeline);
-  }
-
-  // Visibility: the component of each look (or the scenario's), per frame and at the end.
-  const std::unique_ptr<MemberVisibility> vis = member_visibility(s, visibility_scene);
-  if (vis) visibility_over_timeline(*vis, r.timeline, r);
-
-  AccessibilityOptions ao = accessibility_options(s.evaluation);
-  ao.threads = threads;
-  for (size_t i = 0; i < s.tasks.size(); ++i) r.tasks.push_back(task_report(s, i, r, vis.get(), phys, pdata, ao, scene));
+  for (size_t i = 0; i < s.tasks.size(); ++i)
+    r.tasks.push_back(task_report(s, i, r, vis.get(), *phys, *pdata, std::move(access[i])));
   member_warnings(r);
   return r;
 }
