@@ -129,9 +129,10 @@ bool fcl_collides(const fcl::CollisionGeometryd* a, const fcl::Transform3d& ta, 
 //   the pairs handed to FCL are among those it was handed before);
 // - a capsule or sphere against a box: their exact distance (segment to box, less the radius)
 //   exceeds kCullMargin. These pairs are most of the narrow-phase work in a scene of boxes
-//   (libccd's GJK on a capsule and a box, about a microsecond; the exact distance, a few tens
-//   of nanoseconds), and nearly all of them are apart: FCL's loose box around a long capsule
-//   (a cube around its bounding sphere) overlaps walls it is nowhere near.
+//   (libccd's GJK on a capsule and a box, a quarter of a microsecond with FCL's dispatch; the
+//   exact distance, a few tens of nanoseconds), and nearly all of them are apart: FCL's loose
+//   box around a long capsule (a cube around its bounding sphere) overlaps walls it is nowhere
+//   near. (In the maintenance example's housing, 7 million such GJK calls found 3 275 contacts.)
 bool link_obstacle_collides(const CollisionModel& model, CollisionData& data, int i, size_t o) {
   const auto& M = model.impl();
   const auto& S = model.scene_geometry()->impl();
