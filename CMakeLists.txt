@@ -48,6 +48,7 @@ option(MANIKIN_TSAN "Build with ThreadSanitizer (make tsan)" OFF)
 if(MANIKIN_TSAN)
   add_compile_options(-fsanitize=thread -g)
   add_link_options(-fsanitize=thread)
+  add_compile_definitions(MANIKIN_TSAN)
 endif()
 
 # The library: one static library per layer (docs/ARCHITECTURE.md), each linking only the

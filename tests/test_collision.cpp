@@ -635,19 +635,24 @@ TEST(Collision, ManikinAmongBoxesAgreesWithPlainFcl) {
 }
 
 TEST(Collision, CapsuleAgainstBoxCullingAgreesWithFcl) {
-  // One capsule against one turned box at random poses, half of them moved to within about
-  // 0.5 mm of contact (either side): in_collision gives libccd's answer (so wherever the
-  // exact segment-box distance lets the collision world skip FCL, FCL finds no contact
-  // either), and min_distance FCL's distance, bit for bit.
+  // One capsule against two turned boxes side by side at random poses, half of them moved to
+  // within about 0.5 mm of the first box (either side): in_collision gives libccd's answer
+  // (so wherever the exact segment-box distance lets the collision world skip FCL, FCL finds
+  // no contact either), and min_distance FCL's smaller distance, bit for bit (so the box left
+  // out by its exact lower bound was never the nearer).
   std::mt19937 rng(83);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Mat3 turn = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
-  const Vec3 size(0.30, 0.10, 0.04);
+  const Mat3 turn2 = Eigen::AngleAxisd(-0.4, Vec3(2, -1, 1).normalized()).toRotationMatrix();
+  const Vec3 size(0.30, 0.10, 0.04), size2(0.12, 0.12, 0.06), centre2(0.05, 0.12, 0.04);
   Scene s;
   s.obstacles.push_back(make_box("box", Vec3::Zero(), size, turn));
-  fcl::Transform3d Tb = fcl::Transform3d::Identity();
+  s.obstacles.push_back(make_box("box2", centre2, size2, turn2));
+  fcl::Transform3d Tb = fcl::Transform3d::Identity(), Tb2 = fcl::Transform3d::Identity();
   Tb.linear() = turn;
-  fcl::CollisionObjectd box(std::make_shared<fcl::Boxd>(size), Tb);
+  Tb2.linear() = turn2;
+  Tb2.translation() = centre2;
+  fcl::CollisionObjectd box(std::make_shared<fcl::Boxd>(size), Tb), box2(std::make_shared<fcl::Boxd>(size2), Tb2);
   // The FCL capsule of segment a-b, placed as the collision world places a link's.
   auto capsule = [](const Vec3& a, const Vec3& b, double radius) {
     const Vec3 ab = b - a;
@@ -656,11 +661,12 @@ TEST(Collision, CapsuleAgainstBoxCullingAgreesWithFcl) {
     T.translation() = 0.5 * (a + b);
     return std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Capsuled>(radius, ab.norm()), T);
   };
-  auto fcl_distance = [&](const fcl::CollisionObjectd& cap, fcl::DistanceResultd& result) {
+  auto fcl_distance = [&](const fcl::CollisionObjectd& cap, const fcl::CollisionObjectd& to,
+                          fcl::DistanceResultd& result) {
     fcl::DistanceRequestd request;
     request.gjk_solver_type = fcl::GST_INDEP;
     request.enable_nearest_points = true;
-    const double d = fcl::distance(&cap, &box, request, result);
+    const double d = fcl::distance(&cap, &to, request, result);
     return d <= 1e-12 ? 0.0 : d;
   };
   int touching = 0, close = 0, at_margin = 0;
@@ -672,7 +678,7 @@ TEST(Collision, CapsuleAgainstBoxCullingAgreesWithFcl) {
     if (t % 2 == 1) {
       // Towards (or away from) the box, to a distance of about eps from it.
       fcl::DistanceResultd near;
-      const double d = fcl_distance(*capsule(a, b, radius), near);
+      const double d = fcl_distance(*capsule(a, b, radius), box, near);
       if (d > 1e-3) {
         const double eps = 5e-4 * u(rng);
         const Vec3 shift = (near.nearest_points[1] - near.nearest_points[0]) * (1.0 - eps / d);
@@ -692,13 +698,16 @@ TEST(Collision, CapsuleAgainstBoxCullingAgreesWithFcl) {
     CollisionData data(world);
     const VecX q = VecX::Zero(1);
     const auto cap = capsule(a, b, radius);
-    fcl::CollisionRequestd request;
-    request.gjk_solver_type = fcl::GST_LIBCCD;
-    fcl::CollisionResultd result;
-    const bool expect = fcl::collide(cap.get(), &box, request, result) > 0;
+    auto hit = [&](const fcl::CollisionObjectd& to) {
+      fcl::CollisionRequestd request;
+      request.gjk_solver_type = fcl::GST_LIBCCD;
+      fcl::CollisionResultd result;
+      return fcl::collide(cap.get(), &to, request, result) > 0;
+    };
+    const bool expect = hit(box) || hit(box2);
     ASSERT_EQ(in_collision(world, data, q), expect) << "pose " << t;
-    fcl::DistanceResultd dres;
-    const double d = fcl_distance(*cap, dres);
+    fcl::DistanceResultd dres, dres2;
+    const double d = std::min(fcl_distance(*cap, box, dres), fcl_distance(*cap, box2, dres2));
     ASSERT_EQ(min_distance(world, data, q), d) << "pose " << t;
     touching += expect;
     close += !expect && d < 1e-3;

@@ -13,7 +13,14 @@ using namespace manikin;
 
 namespace {
 
-Scenario example(const std::string& path) { return load_scenario(std::string(MANIKIN_SOURCE_DIR) + "/examples/" + path); }
+// An example with budgets so large that no outcome depends on the machine's speed (the
+// ThreadSanitizer build runs these tests 5 to 20 times slower).
+Scenario example(const std::string& path) {
+  Scenario s = load_scenario(std::string(MANIKIN_SOURCE_DIR) + "/examples/" + path);
+  s.escape.time_limit = 120.0;
+  s.rrt.time_limit = 120.0;
+  return s;
+}
 
 void expect_same_plan(const PlanResult& a, const PlanResult& b, const std::string& what) {
   EXPECT_EQ(a.status, b.status) << what;
@@ -42,7 +49,7 @@ TEST(ThreadsPlanning, SooOnOneWorldFromFourThreads) {
 
 // The population in parallel gives the rows of a serial run, in order.
 TEST(ThreadsPlanning, PopulationParallelEqualsSerial) {
-  Scenario s = example("office/mouse-female-p5.yaml");
+  const Scenario s = example("office/mouse-female-p5.yaml");
   const std::vector<std::string> members = {"female P5", "female P95", "male P5", "male P95"};
   const auto scene = make_scene_geometry(s.scene);
   const std::vector<MemberPlan> serial = plan_population(s, members, scene, 1);

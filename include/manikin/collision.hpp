@@ -42,6 +42,8 @@ class SceneGeometry {
   std::unique_ptr<Impl> impl_;
 };
 
+// The geometry of `scene`, to share: CollisionModel(robot, make_scene_geometry(scene), ...)
+// for each robot, options or thread that works in the scene.
 std::shared_ptr<const SceneGeometry> make_scene_geometry(Scene scene);
 
 class CollisionModel {
@@ -75,6 +77,8 @@ class CollisionModel {
   std::unique_ptr<Impl> impl_;
 };
 
+// One thread's workspace on one model. Making it, and every query with it, writes to nothing
+// but itself (not to the model or its scene geometry).
 class CollisionData {
  public:
   explicit CollisionData(const CollisionModel& model);

@@ -11,6 +11,8 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <stdexcept>
 
 namespace manikin {
@@ -179,6 +181,21 @@ void parallel_for(size_t n, const std::function<void(size_t)>& body, int threads
     for (size_t i = 0; i < n; ++i) body(i);
     return;
   }
+#ifdef MANIKIN_TSAN
+  // Under ThreadSanitizer: plain threads taking indices from an atomic counter. Debian's
+  // libtbb is not instrumented, so TSan cannot see the synchronisation inside TBB and would
+  // report every result handed from a TBB worker to the caller; with std::thread (whose join
+  // TSan understands) it sees exactly our own accesses.
+  std::atomic<size_t> next{0};
+  std::vector<std::thread> pool;
+  const size_t count = std::min(n, static_cast<size_t>(workers));
+  for (size_t w = 0; w < count; ++w)
+    pool.emplace_back([&] {
+      for (size_t i = next++; i < n; i = next++) body(i);
+    });
+  for (std::thread& t : pool) t.join();
+  return;
+#endif
   // Grain 1: the items are whole plans of very different lengths (ms to seconds).
   tbb::task_arena arena(workers);
   arena.execute([&] {
