@@ -5,7 +5,7 @@
 //   manikin pose FILE [--q v1,v2,...] [--json]
 //   manikin --version
 //
-// Exit status: 0 reached (or a successful pose), 3 stalled, 4 iteration limit, 2 bad input
+// Exit status: 0 reached (or a successful pose), 3 stalled, 4 iteration limit, 5 cancelled, 2 bad input
 // (nothing is written), 1 internal error.
 #include "manikin/anthropometry.hpp"
 #include "manikin/evaluate.hpp"
