@@ -11,6 +11,7 @@
 
 #include "manikin/core.hpp"
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,9 @@ class KinematicModel {
     JointType type;
   };
   const std::vector<Row>& rows() const { return rows_; }
+  // Unique per constructed table (copies share it: they are the same table); 0 for a default
+  // model. What a KinematicData's kept frames belong to.
+  std::uint64_t id() const { return id_; }
 
  private:
   std::vector<MdhJoint> joints_;
@@ -85,6 +89,7 @@ class KinematicModel {
   int end_effector_ = -1;
   std::vector<int> frame_dof_, dof_frame_;
   VecX lower_, upper_;
+  std::uint64_t id_ = 0;
 };
 
 struct KinematicData {
@@ -92,9 +97,19 @@ struct KinematicData {
   explicit KinematicData(const KinematicModel& model);
   std::vector<Frame> frames;  // world pose of every frame after forward_kinematics
   VecX cos_theta, sin_theta;  // scratch, one per frame
+  // The posture of the last forward_kinematics and the model it was for: the next call
+  // recomputes only the frames at or below a joint whose value changed (bit for bit).
+  VecX last_q;
+  std::uint64_t last_model = 0;
+  std::vector<char> dirty;    // scratch, one per frame
+  std::vector<int> recompute; // scratch: the frames to recompute, in order
 };
 
-// World pose of every frame at posture q (size num_dof()).
+// World pose of every frame at posture q (size num_dof()). Frames whose joint and ancestors'
+// joints have bit-for-bit the values of the previous call with the same data and model keep
+// their poses (they are what a full computation would give: the same operations on the same
+// numbers); the others are computed as usual. A planner that moves a few joints of 28 pays for
+// those only.
 void forward_kinematics(const KinematicModel& model, KinematicData& data, const VecX& q);
 
 // Geometric Jacobian (6 x num_dof: linear velocity rows 0-2, angular 3-5, world axes) of the

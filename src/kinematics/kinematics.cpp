@@ -1,5 +1,6 @@
 #include "manikin/kinematics.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -10,6 +11,8 @@ namespace manikin {
 
 KinematicModel::KinematicModel(std::vector<MdhJoint> joints, Pose base, int end_effector)
     : joints_(std::move(joints)), base_(base), base_frame_(Frame::from_pose(base)) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id++;
   const int n = static_cast<int>(joints_.size());
   if (n == 0) throw std::invalid_argument("an MDH table needs at least one row");
   std::set<std::string> names;
@@ -86,7 +89,8 @@ double KinematicModel::offset_length(int frame) const {
 }
 
 KinematicData::KinematicData(const KinematicModel& model)
-    : frames(model.num_frames()), cos_theta(model.num_frames()), sin_theta(model.num_frames()) {}
+    : frames(model.num_frames()), cos_theta(model.num_frames()), sin_theta(model.num_frames()),
+      dirty(static_cast<size_t>(model.num_frames()), 1), recompute(static_cast<size_t>(model.num_frames()), 0) {}
 
 // ---- batched sine and cosine -------------------------------------------------------------
 // Range reduction by pi/2 in three parts (Cody and Waite), then the minimax polynomials of
@@ -123,30 +127,68 @@ void sincos_batch(const double* x, double* s, double* c, int n) {
   }
 }
 
+namespace {
+
+// One frame's pose from its antecedent's, at cos/sin of its theta.
+inline void compose_frame(const KinematicModel::Row& row, const Frame& P, double ct, double st, const VecX& q, Frame& F) {
+  const double r = row.r + (row.type == JointType::prismatic ? q[row.dof] : 0.0);
+  // T = Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r), composed column by column.
+  const Vec3 u = P.R.col(1) * row.ca + P.R.col(2) * row.sa;
+  const Vec3 v = P.R.col(2) * row.ca - P.R.col(1) * row.sa;
+  F.R.col(0) = ct * P.R.col(0) + st * u;
+  F.R.col(1) = ct * u - st * P.R.col(0);
+  F.R.col(2) = v;
+  F.p = P.p + row.d * P.R.col(0) + r * v;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
 void forward_kinematics(const KinematicModel& model, KinematicData& data, const VecX& q) {
   const auto& rows = model.rows();
   const int n = static_cast<int>(rows.size());
+  const Frame& base = model.base_frame();
   double* th = data.cos_theta.data();  // holds theta first, then cos(theta) (in place)
+  const bool kept = model.id() != 0 && data.last_model == model.id() && data.last_q.size() == q.size() &&
+                    static_cast<int>(data.dirty.size()) == n && static_cast<int>(data.recompute.size()) == n;
+  if (kept) {
+    // Only the frames at or below a changed joint; sincos_batch works element by element, so
+    // the angles of those frames alone give the bits the whole batch would.
+    int m = 0;
+    for (int j = 0; j < n; ++j) {
+      const auto& row = rows[j];
+      const bool moved = row.type != JointType::fixed && row.dof >= 0 && !same_bits(q[row.dof], data.last_q[row.dof]);
+      const bool d = moved || (row.antecedent >= 0 && data.dirty[static_cast<size_t>(row.antecedent)]);
+      data.dirty[static_cast<size_t>(j)] = d;
+      if (!d) continue;
+      data.recompute[static_cast<size_t>(m)] = j;
+      th[m] = row.theta + (row.type == JointType::revolute ? q[row.dof] : 0.0);
+      ++m;
+    }
+    if (m == 0) return;
+    sincos_batch(th, data.sin_theta.data(), th, m);
+    for (int t = 0; t < m; ++t) {
+      const int j = data.recompute[static_cast<size_t>(t)];
+      const auto& row = rows[j];
+      compose_frame(row, row.antecedent < 0 ? base : data.frames[row.antecedent], th[t], data.sin_theta[t], q, data.frames[j]);
+    }
+    for (int k = 0; k < q.size(); ++k) data.last_q[k] = q[k];
+    return;
+  }
   for (int j = 0; j < n; ++j) {
     const auto& row = rows[j];
     th[j] = row.theta + (row.type == JointType::revolute ? q[row.dof] : 0.0);
   }
   sincos_batch(th, data.sin_theta.data(), th, n);
-  const Frame& base = model.base_frame();
   for (int j = 0; j < n; ++j) {
     const auto& row = rows[j];
-    const Frame& P = row.antecedent < 0 ? base : data.frames[row.antecedent];
-    const double ct = th[j], st = data.sin_theta[j];
-    const double r = row.r + (row.type == JointType::prismatic ? q[row.dof] : 0.0);
-    Frame& F = data.frames[j];
-    // T = Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r), composed column by column.
-    const Vec3 u = P.R.col(1) * row.ca + P.R.col(2) * row.sa;
-    const Vec3 v = P.R.col(2) * row.ca - P.R.col(1) * row.sa;
-    F.R.col(0) = ct * P.R.col(0) + st * u;
-    F.R.col(1) = ct * u - st * P.R.col(0);
-    F.R.col(2) = v;
-    F.p = P.p + row.d * P.R.col(0) + r * v;
+    compose_frame(row, row.antecedent < 0 ? base : data.frames[row.antecedent], th[j], data.sin_theta[j], q, data.frames[j]);
   }
+  data.last_q = q;
+  data.last_model = model.id();
+  if (static_cast<int>(data.dirty.size()) != n) data.dirty.assign(static_cast<size_t>(n), 1);
+  if (static_cast<int>(data.recompute.size()) != n) data.recompute.assign(static_cast<size_t>(n), 0);
 }
 
 void frame_jacobian(const KinematicModel& model, const KinematicData& data, int frame,
