@@ -38,6 +38,7 @@
 // "free" and "touching".
 #include "manikin/collision.hpp"
 #include "manikin/manikin.hpp"
+#include "manikin/scenario_file.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fcl/fcl.h>
@@ -114,24 +115,11 @@ Scene desk_scene() {
   return s;
 }
 
-// The housing of examples/maintenance/housing-male-p50-guide.yaml: x 27..62 cm, y -45..5 cm,
+// The housing of examples/maintenance/housing-male-p50-guide.yaml, read from it: x 27..62 cm, y -45..5 cm,
 // z 85..135 cm, walls 2 cm thick, a 20 x 20 cm opening in the front wall, a bracket inside, on
 // a stand 84 cm high.
 Scene housing_scene() {
-  Scene s;
-  auto box = [&](const char* name, Vec3 c, Vec3 size) { s.obstacles.push_back(manikin::make_box(name, 0.01 * c, 0.01 * size)); };
-  box("front_top", {28, -20, 128.5}, {2, 50, 13});
-  box("front_bottom", {28, -20, 93.5}, {2, 50, 17});
-  box("front_right", {28, -37.5, 112}, {2, 15, 20});
-  box("front_left", {28, -2.5, 112}, {2, 15, 20});
-  box("back", {61, -20, 110}, {2, 50, 50});
-  box("top", {44.5, -20, 134}, {35, 50, 2});
-  box("bottom", {44.5, -20, 86}, {35, 50, 2});
-  box("side_right", {44.5, -44, 110}, {35, 2, 50});
-  box("side_left", {44.5, 4, 110}, {35, 2, 50});
-  box("bracket", {37, -20, 124.5}, {2, 30, 17});
-  box("stand", {44.5, -20, 42}, {35, 50, 84});
-  return s;
+  return manikin::load_scenario(std::string(MANIKIN_SOURCE_DIR) + "/examples/maintenance/housing-male-p50-guide.yaml").scene;
 }
 
 // ---- the peers: the same geometry, straight to FCL --------------------------------------------

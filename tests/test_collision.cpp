@@ -1,5 +1,6 @@
 #include "manikin/collision.hpp"
 #include "manikin/manikin.hpp"
+#include "manikin/scenario_file.hpp"
 
 #include <fcl/fcl.h>
 #include <gtest/gtest.h>
@@ -511,19 +512,7 @@ const Robot& p50() {
 // the manikin: boxes where the hands and arms work, most of them within FCL's loose bounding
 // boxes of the arm's capsules.
 Scene housing_scene() {
-  Scene s;
-  auto box = [&](const char* name, Vec3 c, Vec3 size) { s.obstacles.push_back(make_box(name, c * cm, size * cm)); };
-  box("front_top", {28, -20, 128.5}, {2, 50, 13});
-  box("front_bottom", {28, -20, 93.5}, {2, 50, 17});
-  box("front_right", {28, -37.5, 112}, {2, 15, 20});
-  box("front_left", {28, -2.5, 112}, {2, 15, 20});
-  box("back", {61, -20, 110}, {2, 50, 50});
-  box("top", {44.5, -20, 134}, {35, 50, 2});
-  box("bottom", {44.5, -20, 86}, {35, 50, 2});
-  box("side_right", {44.5, -44, 110}, {35, 2, 50});
-  box("side_left", {44.5, 4, 110}, {35, 2, 50});
-  box("bracket", {37, -20, 124.5}, {2, 30, 17});
-  box("stand", {44.5, -20, 42}, {35, 50, 84});
+  Scene s = load_scenario(std::string(MANIKIN_SOURCE_DIR) + "/examples/maintenance/housing-male-p50-guide.yaml").scene;
   const Mat3 turn = (Eigen::AngleAxisd(0.5, Vec3::UnitZ()) * Eigen::AngleAxisd(0.3, Vec3::UnitX())).toRotationMatrix();
   s.obstacles.push_back(make_box("shelf", Vec3(0.10, 0.40, 1.05), Vec3(0.30, 0.12, 0.03), turn));
   s.obstacles.push_back(make_sphere("ball", Vec3(0.25, 0.30, 0.85), 0.08));
