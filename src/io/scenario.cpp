@@ -34,8 +34,6 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::string join(const std::vector<std::string>& words, const std::string& sep = ", ") { return join_words(words, sep); }
-
 // A whole string as a finite number (an optional leading '+' allowed).
 bool parse_number(std::string_view s, double& out) {
   if (!s.empty() && s.front() == '+') {
@@ -145,7 +143,7 @@ struct Context {
     std::vector<std::string> words;
     for (const auto& u : units) words.push_back(u.first);
     const std::string expected = kind + " (a number in " + units.front().first + " or a number with one of " +
-                                 join(words) + ")";
+                                 join_words(words) + ")";
     const std::string s(trim(scalar(n, what, expected)));
     size_t end = 0;
     while (end < s.size() && (std::isdigit(static_cast<unsigned char>(s[end])) || s[end] == '.' || s[end] == '+' ||
@@ -189,7 +187,7 @@ struct Context {
   }
 
   std::string choice(const YAML::Node& n, const std::string& what, const std::vector<std::string>& options) const {
-    const std::string s = scalar(n, what, "one of " + join(options));
+    const std::string s = scalar(n, what, "one of " + join_words(options));
     if (std::find(options.begin(), options.end(), s) == options.end())
       fail(n, "unknown " + what + " '" + shorten(s) + "'" + suggestion(s, options));
     return s;
@@ -304,7 +302,7 @@ class Map {
       if (std::find(known.begin(), known.end(), e.key) == known.end()) {
         std::string msg = "unknown key '" + shorten(e.key) + "'" + context;
         if (auto c = closest(e.key, known)) msg += " (did you mean '" + *c + "'?)";
-        else msg += " (known keys" + where() + ": " + join(known) + ")";
+        else msg += " (known keys" + where() + ": " + join_words(known) + ")";
         ctx_.fail(e.key_node, msg);
       }
   }

@@ -138,7 +138,7 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       if (rec.stall > 0) rec.stall += joined.stall_count;  // numbered over the sequence
       joined.stalls.push_back(std::move(rec));
     }
-    joined.stall_count += name == "rrtconnect" ? static_cast<int>(r.stalls.size()) : r.stall_count;
+    joined.stall_count += r.stall_count;
     out.last_waypoint = static_cast<int>(joined.path.size()) - 1;
     joined.iterations += r.iterations;
     joined.elapsed_ms += r.elapsed_ms;
