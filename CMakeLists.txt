@@ -125,7 +125,13 @@ if(MANIKIN_BUILD_TESTS)
       MANIKIN_CLI="$<TARGET_FILE:manikin_cli>")
     target_link_libraries(${name} PRIVATE manikin GTest::gtest_main)
     add_dependencies(${name} manikin_cli)
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+    if(name STREQUAL "test_soo_planner")
+      # It times a cancel from another thread (within 10 ms): not beside another test program
+      # competing for the two cores.
+      gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+    else()
+      gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+    endif()
   endforeach()
   # The physics tests also open the exported MJCF with MuJoCo itself; the collision tests
   # compare with plain FCL.
