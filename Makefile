@@ -4,7 +4,7 @@ JOBS  ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 MANIKIN = $(BUILD)/bin/manikin
 
-.PHONY: all deps configure build demo test tsan bench compare clean
+.PHONY: all deps configure build demo test tsan bench compare compare-hard clean
 
 all: build
 
@@ -44,8 +44,15 @@ bench: build
 	$(BUILD)/bin/bench_manikin
 	$(BUILD)/bin/bench_visibility
 
+# The planner comparison on the examples, then on the hard scenes (bench/scenes/; about 5 min).
+COMPARE_HARD = $(BUILD)/bin/compare_planners --scenes bench/scenes --runs 20 --out docs/hard-scenes.md
+
 compare: build
 	$(BUILD)/bin/compare_planners --out docs/planner-comparison.md
+	$(COMPARE_HARD)
+
+compare-hard: build
+	$(COMPARE_HARD)
 
 clean:
 	rm -rf $(BUILD) $(TSAN_BUILD) out

@@ -25,6 +25,24 @@
 // Scenes with `planner.active` (the office: the manikin's right arm, with or without the
 // torso) are planned over those joints by every planner, RRT-Connect included (OMPL's state
 // space and its IK goal postures cover only them); the other joints keep the start posture.
+//
+// The hard-scene benchmark (issue 9):
+//
+//   build/bin/compare_planners --scenes bench/scenes --runs 20 --out docs/hard-scenes.md
+//
+// takes every DIR/**/*.yaml of each --scenes folder (and any files given) and runs soo,
+// soo-auto and rrtconnect on each with one time budget per scene: the scenario's
+// `planner.escape.time_limit` (or --budget). soo-auto gets the escape's time_limit and, for
+// the whole run, a stop condition at that budget; rrtconnect gets it as its time_limit. Per
+// scene and planner it reports the success count, median and 90th-percentile planning time,
+// and, as medians over the successful runs, the hand path length along the densely
+// interpolated path, the final posture's discomfort (comfort.hpp; the manikin's own comfort
+// model, the mid-range/neutral model for other robots), its RULA grand score (manikin scenes)
+// and the number of joints within 3 deg of a limit. A scene whose mesh files are absent (the
+// shared data beside the clone) is skipped with a message.
+#include "manikin/comfort.hpp"
+#include "manikin/manikin.hpp"
+#include "manikin/rula.hpp"
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
 
@@ -42,6 +60,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -67,6 +86,12 @@ struct Run {
   int stalls = 0;
   std::string outcome;          // how it ended when it did not reach: status, distance, last stall
   bool held = true;             // the joints outside planner.active kept the start posture exactly
+  // The final posture (hard-scene report): discomfort over the joints the planners move and
+  // over all joints, RULA grand score (manikin; 0 otherwise), joints within 3 deg of a limit
+  // among the moved joints and among all.
+  double discomfort_active = 0.0, discomfort_all = 0.0;
+  int rula = 0;
+  int near_limit_active = 0, near_limit_all = 0;
 };
 
 struct PlannerRow {
@@ -76,6 +101,13 @@ struct PlannerRow {
   int reached_not_free = 0;     // reached, but the planner's own re-check found a collision
   int recheck_failures = 0;
   double median_ms = 0.0, max_ms = 0.0, median_cpu_ms = 0.0, median_verify_ms = 0.0;
+  double p90_ms = 0.0;
+  // medians over the successful runs (NaN when none)
+  double median_discomfort = std::numeric_limits<double>::quiet_NaN();
+  double median_discomfort_all = std::numeric_limits<double>::quiet_NaN();
+  double median_rula = std::numeric_limits<double>::quiet_NaN();
+  double median_near_limit = std::numeric_limits<double>::quiet_NaN();
+  double median_near_limit_all = std::numeric_limits<double>::quiet_NaN();
   double median_joint = std::numeric_limits<double>::quiet_NaN();
   double median_ee_cm = std::numeric_limits<double>::quiet_NaN();
   double median_stalls = 0.0;
@@ -92,6 +124,10 @@ struct SceneReport {
   double step = 0.0, resolution = 0.0;
   std::vector<std::string> active;  // planner.active as joint names (empty: all joints)
   std::string error;            // when the scene could not be run
+  std::string skipped;          // a file it needs is absent (the shared data): not run, not an error
+  std::string description;
+  bool manikin = false;
+  double budget = 0.0;          // s, soo-auto's and rrtconnect's (hard-scene report)
   std::vector<PlannerRow> rows;
 };
 
@@ -100,6 +136,16 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// The p-quantile (0..1), linear between the order statistics (the median is quantile 0.5).
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const double h = p * static_cast<double>(v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 // CPU time of this process (all its threads), ms: on a machine shared with other jobs it
@@ -116,11 +162,39 @@ double joint_path_length(const std::vector<VecX>& path) {
   return s;
 }
 
+// The final posture's ergonomics into r (the hard-scene report's columns).
+void score_final_posture(const Scenario& scenario, const VecX& q, Run& r) {
+  const KinematicModel& model = scenario.robot.model;
+  const bool sitting = scenario.stance == "sitting";
+  const ComfortModel comfort = scenario.manikin ? manikin_comfort(model, sitting)
+                                                : uniform_comfort(model, scenario.robot.neutral);
+  std::vector<int> moved = scenario.soo.active_dofs;
+  if (moved.empty())
+    for (int d = 0; d < model.num_dof(); ++d) moved.push_back(d);
+  r.discomfort_all = discomfort(model, comfort, q);
+  r.discomfort_active = 0.0;
+  for (int d : moved) r.discomfort_active += joint_discomfort(model, comfort, q, d);
+  const std::vector<int> near = joints_near_limit(model, q);
+  r.near_limit_all = static_cast<int>(near.size());
+  r.near_limit_active = static_cast<int>(
+      std::count_if(near.begin(), near.end(), [&](int d) { return std::find(moved.begin(), moved.end(), d) != moved.end(); }));
+  if (scenario.manikin) {
+    RulaTask task;  // no load, intermittent: as the evaluation scores a reach without a hold
+    task.sitting_well_supported = sitting;
+    r.rula = rula_from_posture(model, q, task).grand;
+  }
+}
+
+// One run. `budget_s` > 0: soo-auto's whole run stops at that time (its escapes honour the
+// same stop condition), the hard-scene report's total budget.
 Run run_once(const Scenario& scenario, const CollisionModel& world, const CollisionModel& fine,
-             const std::string& planner) {
+             const std::string& planner, double budget_s = 0.0) {
   Run r;
+  RunOptions options;
+  options.planner = planner;
   const double c0 = cpu_now_ms();
-  const PlanResult res = plan_scenario(scenario, world, planner);
+  if (budget_s > 0.0 && planner == "soo-auto") options.stop = StopCondition::after(budget_s);
+  const PlanResult res = plan_scenario(scenario, world, options);
   const double call_cpu_ms = cpu_now_ms() - c0;
   r.reached = res.status == PlanStatus::reached;
   r.collision_free = res.collision_free;
@@ -160,6 +234,7 @@ Run run_once(const Scenario& scenario, const CollisionModel& world, const Collis
   }
   r.joint_length = joint_path_length(res.path);
   r.ee_length = polyline_length(end_effector_trace(world, res.path));  // the dense hand trace
+  if (!res.path.empty()) score_final_posture(scenario, res.path.back(), r);
   return r;
 }
 
@@ -167,7 +242,7 @@ PlannerRow summarise(const std::string& planner, const std::vector<Run>& runs) {
   PlannerRow row;
   row.planner = planner;
   row.runs = static_cast<int>(runs.size());
-  std::vector<double> ms, cpu, verify, joint, ee, stalls;
+  std::vector<double> ms, cpu, verify, joint, ee, stalls, disc, disc_all, rula, near, near_all;
   for (const Run& r : runs) {
     ms.push_back(r.elapsed_ms);
     cpu.push_back(r.cpu_ms);
@@ -182,8 +257,19 @@ PlannerRow summarise(const std::string& planner, const std::vector<Run>& runs) {
       ++row.successes;
       joint.push_back(r.joint_length);
       ee.push_back(100.0 * r.ee_length);
+      disc.push_back(r.discomfort_active);
+      disc_all.push_back(r.discomfort_all);
+      rula.push_back(r.rula);
+      near.push_back(r.near_limit_active);
+      near_all.push_back(r.near_limit_all);
     }
   }
+  row.p90_ms = quantile(ms, 0.9);
+  row.median_discomfort = median(disc);
+  row.median_discomfort_all = median(disc_all);
+  row.median_rula = median(rula);
+  row.median_near_limit = median(near);
+  row.median_near_limit_all = median(near_all);
   row.median_ms = median(ms);
   row.median_cpu_ms = median(cpu);
   row.median_verify_ms = median(verify);
@@ -203,6 +289,14 @@ std::string num(double v, int precision = 3) {
   if (std::isnan(v)) return "-";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", precision, v);
+  return buf;
+}
+
+// Four significant digits (the discomfort spans 0.01 to 10^6 and more).
+std::string sig(double v) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
   return buf;
 }
 
@@ -276,6 +370,10 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
        "space and their IK goal postures; the other joints keep the start posture along every path.\n\n";
   for (const SceneReport& s : scenes) {
     o << "## " << s.label << "\n\n";
+    if (!s.skipped.empty()) {
+      o << "Skipped: " << s.skipped << ".\n\n";
+      continue;
+    }
     if (!s.error.empty()) {
       o << "Not run: " << s.error << "\n\n";
       continue;
@@ -347,6 +445,212 @@ std::string csv(const std::vector<SceneReport>& scenes) {
   return o.str();
 }
 
+std::string build_kind() {
+#if defined(__OPTIMIZE__) && defined(NDEBUG)
+  return "optimised build with assertions off (Release)";
+#elif defined(__OPTIMIZE__)
+  return "optimised build with assertions on";
+#else
+  return "UNOPTIMISED build: the times mean nothing";
+#endif
+}
+
+// The first line a shell command prints ("" when it fails).
+std::string command_line_output(const std::string& command) {
+  std::string out;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buf[256];
+    if (fgets(buf, sizeof buf, p)) out = buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// Which planner the numbers are of: "commit abc1234" (+ "with uncommitted changes in src/ or
+// include/"), or "" outside a git clone.
+std::string source_state(const fs::path& root) {
+  const std::string dir = "'" + root.string() + "'";
+  const std::string commit = command_line_output("git -C " + dir + " rev-parse --short HEAD 2>/dev/null");
+  if (commit.empty()) return "";
+  const std::string dirty = command_line_output("git -C " + dir +
+                                                " status --porcelain --untracked-files=all -- src include 2>/dev/null");
+  return "commit " + commit + (dirty.empty() ? "" : " with uncommitted changes in src/ or include/");
+}
+
+// "3/20" or "not run".
+std::string success_text(const PlannerRow* r) {
+  if (!r) return "-";
+  if (!r->not_run.empty()) return "not run";
+  return std::to_string(r->successes) + "/" + std::to_string(r->runs);
+}
+
+// The hard-scene report (--scenes): a summary table, then one table per scene.
+std::string markdown_hard(const std::vector<SceneReport>& scenes, int runs, const std::string& command,
+                          double wall_s, double budget_override, const std::string& source) {
+  const std::vector<std::string> order = {"soo", "soo-auto", "rrtconnect"};
+  std::ostringstream o;
+  o << "# Hard scenes: SOO, SOO with the automatic escape, RRT-Connect\n\n";
+  o << "Written by `" << command << "` on " << today() << "; " << cpu_model() << ", compiler " << __VERSION__
+    << ", " << build_kind() << (source.empty() ? "" : ", source at " + source) << ". The whole run (" << runs << " runs per planner and scene, plus one untimed "
+    << "warm-up each) took " << num(wall_s / 60.0, 1) << " min of wall-clock time on a machine shared with other jobs.\n\n";
+  o << "The scenes are bench/scenes/*.yaml (bench/scenes/README.md): scenes nobody tuned the planner for, where "
+       "the greedy walk is expected to be trapped. Every planner runs on the same collision world "
+       "(the scenario's resolution) through `plan_scenario`, as the CLI does. `soo`: the scenario's SOO step, "
+       "no interventions, deterministic (the runs only time it). `soo-auto`: SOO with the automatic "
+       "RRT-Connect escape, escape seed varied per run. `rrtconnect`: OMPL RRT-Connect with path "
+       "simplification, seed varied per run. **Time budget:** soo-auto and rrtconnect get the same total "
+       "budget per scene";
+  if (budget_override > 0.0)
+    o << ", " << num(budget_override, 2) << " s for every scene (--budget)";
+  else
+    o << ", the scenario's `planner.escape.time_limit` (listed per scene)";
+  o << ": soo-auto's escape time_limit equals it and its whole run (SOO's walk and all its escapes) stops "
+       "at that time; rrtconnect's time_limit equals it (simplification included). A run cut off by the "
+       "budget counts as a failure.\n\n";
+  o << "Success: reached the target and the path passed the planner's own dense re-check. Times: the "
+       "planner's `elapsed_ms` (planning only) over all runs, median and 90th percentile (linear between "
+       "order statistics). The other columns are medians over the successful runs: the hand path (cm) "
+       "along the end-effector trace of the densely interpolated joint path (`end_effector_trace`: no point "
+       "of the robot moves more than the resolution between two trace points), the joint path (sum of "
+       "|dq|, rad), and the final posture's discomfort, RULA grand score and joints near a limit. "
+       "Discomfort: `discomfort()` of include/manikin/comfort.hpp (Marler et al. 2005), the manikin's "
+       "`manikin_comfort(model, sitting)`, other robots `uniform_comfort(model, neutral)`, summed over the "
+       "joints the planners move (`planner.active`; all joints when not given): the held joints add the "
+       "same amount to every planner (standing, each straight knee sits at its 0 deg limit and alone adds "
+       "10^6); the CSV has the all-joint sum too. RULA: `rula_from_posture` of the final posture (no load, "
+       "intermittent, seated = well supported), the worse side; manikin scenes only. Near limit: joints "
+       "within 3 deg of a limit (`joints_near_limit`) among the moved joints (the CSV also counts all). "
+       "soo-auto (through its escape) and rrtconnect both end at one of the inverse-kinematics goal postures of "
+       "the same damped least-squares sampler, run i with the same seed, and often at the same one: where "
+       "their final-posture columns agree they describe the goal sampler more than the planner.\n\n";
+
+  o << "## Summary\n\n";
+  o << "| scene | robot | budget (s) | success soo / soo-auto / rrtconnect | median ms soo / soo-auto / rrtconnect "
+       "| hand path (cm) soo / soo-auto / rrtconnect |\n";
+  o << "|---|---|---|---|---|---|\n";
+  for (const SceneReport& s : scenes) {
+    o << "| " << s.name << " | ";
+    if (!s.skipped.empty() || !s.error.empty()) {
+      o << "- | - | " << (s.skipped.empty() ? "not run (error)" : "skipped") << " | - | - |\n";
+      continue;
+    }
+    o << s.robot << " (" << (s.active.empty() ? s.dof : static_cast<int>(s.active.size())) << " of " << s.dof
+      << " DOF) | " << num(s.budget, 2) << " | ";
+    std::string a, b, c;
+    for (size_t i = 0; i < order.size(); ++i) {
+      const PlannerRow* r = find_row(s, order[i]);
+      const char* sep = i ? " / " : "";
+      a += sep + success_text(r);
+      b += sep + (r && r->not_run.empty() ? ms(r->median_ms) : std::string("-"));
+      c += sep + (r && r->not_run.empty() ? num(r->median_ee_cm, 1) : std::string("-"));
+    }
+    o << a << " | " << b << " | " << c << " |\n";
+  }
+  o << "\n";
+
+  for (const SceneReport& s : scenes) {
+    o << "## " << s.label << "\n\n";
+    if (!s.skipped.empty()) {
+      o << "Skipped: " << s.skipped << ".\n\n";
+      continue;
+    }
+    if (!s.error.empty()) {
+      o << "Not run: " << s.error << "\n\n";
+      continue;
+    }
+    std::string about = s.description;
+    if (!about.empty() && about.back() != '.') about += '.';
+    o << s.name << ": " << about << (about.empty() ? "" : " ") << "Robot " << s.robot << " (" << s.dof << " DOF), SOO step "
+      << num(s.step, 4) << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm, budget "
+      << num(s.budget, 2) << " s";
+    if (!s.active.empty()) {
+      o << "; every planner moves " << s.active.size() << " of the " << s.dof << " joints (";
+      for (size_t i = 0; i < s.active.size(); ++i) o << (i ? ", " : "") << s.active[i];
+      o << "), the others hold the start posture";
+    }
+    o << ".\n\n";
+    o << "| planner | success | median ms | p90 ms | median CPU ms | hand path (cm) | joint path (rad) "
+         "| discomfort | RULA | joints near limit | median stalls | re-check failures |\n";
+    o << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const PlannerRow& r : s.rows) {
+      if (!r.not_run.empty()) {
+        o << "| " << r.planner << " | not run | - | - | - | - | - | - | - | - | - | - |\n";
+        continue;
+      }
+      o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
+      if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
+      o << " | " << ms(r.median_ms) << " | " << ms(r.p90_ms) << " | " << ms(r.median_cpu_ms) << " | "
+        << num(r.median_ee_cm, 1) << " | " << num(r.median_joint, 2) << " | " << sig(r.median_discomfort) << " | "
+        << (s.manikin ? num(r.median_rula, 1) : std::string("-")) << " | " << num(r.median_near_limit, 1) << " | "
+        << num(r.median_stalls, 1) << " | " << r.recheck_failures << " |\n";
+    }
+    o << "\n";
+    for (const PlannerRow& r : s.rows) {
+      if (!r.not_run.empty()) o << "- " << r.planner << " not run: " << r.not_run << "\n";
+      else if (r.successes < r.runs && !r.failure.empty())
+        o << "- " << r.planner << ", first failure: " << r.failure << ".\n";
+    }
+    if (!s.active.empty()) {
+      int held = 0, total = 0;
+      for (const PlannerRow& r : s.rows) {
+        held += r.held;
+        total += r.runs;
+      }
+      o << "- The other " << s.dof - static_cast<int>(s.active.size()) << " joints kept the start posture exactly "
+        << "along " << held << " of the " << total << " paths.\n";
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string csv_hard(const std::vector<SceneReport>& scenes) {
+  std::ostringstream o;
+  o << "scene,name,robot,budget_s,planner,runs,successes,success_rate,median_ms,p90_ms,max_ms,median_cpu_ms,"
+       "median_ee_path_cm,median_joint_path_rad,median_discomfort_moved,median_discomfort_all,median_rula,"
+       "median_near_limit_moved,median_near_limit_all,median_stalls,reached_with_collision,recheck_failures,status\n";
+  auto field = [](double v) { return std::isnan(v) ? std::string() : num(v, 6); };
+  for (const SceneReport& s : scenes) {
+    if (!s.skipped.empty() || !s.error.empty()) {
+      o << s.label << "," << s.name << ",,,,,,,,,,,,,,,,,,,,," << (s.skipped.empty() ? "error" : "skipped") << "\n";
+      continue;
+    }
+    for (const PlannerRow& r : s.rows) {
+      o << s.label << "," << s.name << "," << s.robot << "," << num(s.budget, 3) << "," << r.planner << ",";
+      if (!r.not_run.empty()) {
+        o << ",,,,,,,,,,,,,,,,,not_run\n";
+        continue;
+      }
+      o << r.runs << "," << r.successes << "," << num(r.runs ? static_cast<double>(r.successes) / r.runs : 0.0, 3)
+        << "," << field(r.median_ms) << "," << field(r.p90_ms) << "," << field(r.max_ms) << ","
+        << field(r.median_cpu_ms) << "," << field(r.median_ee_cm) << "," << field(r.median_joint) << ","
+        << field(r.median_discomfort) << "," << field(r.median_discomfort_all) << ","
+        << (s.manikin ? field(r.median_rula) : std::string()) << "," << field(r.median_near_limit) << ","
+        << field(r.median_near_limit_all) << "," << field(r.median_stalls) << "," << r.reached_not_free << ","
+        << r.recheck_failures << ",run\n";
+    }
+  }
+  return o.str();
+}
+
+// The files a scenario names (`file:` keys, mesh files), resolved against its folder, that do
+// not exist: a scene that needs the shared data beside the clone is skipped without it.
+std::vector<fs::path> missing_files(const fs::path& scenario) {
+  std::vector<fs::path> missing;
+  std::ifstream in(scenario);
+  const std::regex key(R"((?:^|[\s{,])file:\s*["']?([^,}\s"']+))");
+  for (std::string line; std::getline(in, line);) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    for (std::sregex_iterator it(line.begin(), line.end(), key), end; it != end; ++it) {
+      const fs::path p = scenario.parent_path() / (*it)[1].str();
+      if (!fs::exists(p) && std::find(missing.begin(), missing.end(), p) == missing.end()) missing.push_back(p);
+    }
+  }
+  return missing;
+}
+
 // Write to a temporary file beside the target, then rename: a reader never sees half a file.
 void write_atomically(const fs::path& path, const std::string& text) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
@@ -361,15 +665,17 @@ void write_atomically(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-std::vector<fs::path> example_files(const fs::path& root) {
+// Every *.yaml under `folder`, sorted.
+std::vector<fs::path> yaml_files(const fs::path& folder) {
   std::vector<fs::path> files;
-  const fs::path examples = root / "examples";
-  if (!fs::exists(examples)) return files;
-  for (const auto& e : fs::recursive_directory_iterator(examples))
+  if (!fs::exists(folder)) return files;
+  for (const auto& e : fs::recursive_directory_iterator(folder))
     if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
 }
+
+std::vector<fs::path> example_files(const fs::path& root) { return yaml_files(root / "examples"); }
 
 std::string relative_label(const fs::path& file, const fs::path& root) {
   std::error_code ec;
@@ -388,6 +694,15 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   bool write = true;
   app.add_option("files", files, "scenario files (default: every examples/**/*.yaml)");
+  std::vector<std::string> scene_dirs;
+  app.add_option("--scenes", scene_dirs,
+                 "hard-scene benchmark: every **/*.yaml of this folder (repeatable; e.g. bench/scenes), "
+                 "planners soo, soo-auto, rrtconnect with one time budget per scene; default --out docs/hard-scenes.md");
+  double budget_override = 0.0;
+  app.add_option("--budget", budget_override,
+                 "with --scenes: the time budget (s) of soo-auto and rrtconnect for every scene, instead of "
+                 "each scenario's planner.escape.time_limit")
+      ->check(CLI::PositiveNumber);
   app.add_option("--runs", runs, "runs per planner and scene")->check(CLI::PositiveNumber);
   app.add_option("--out", out, "Markdown report (a .csv is written next to it)");
   app.add_option("--seed", seed, "first seed of the randomised planners (run i uses seed + i)");
@@ -400,11 +715,20 @@ int main(int argc, char** argv) {
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "print every run to stderr");
   std::string planner_list = "soo,soo-scripted,soo-auto,rrtconnect";
-  app.add_option("--planners", planner_list,
-                 "planners to run, comma-separated (soo-scripted: SOO with the scenario's own scripted "
-                 "interventions, only on scenes that have some)")
-      ->capture_default_str();
+  CLI::Option* planners_option =
+      app.add_option("--planners", planner_list,
+                     "planners to run, comma-separated (soo-scripted: SOO with the scenario's own scripted "
+                     "interventions, only on scenes that have some; with --scenes the default is "
+                     "soo,soo-auto,rrtconnect)")
+          ->capture_default_str();
+  CLI::Option* out_option = app.get_option("--out");
   CLI11_PARSE(app, argc, argv);
+  const bool hard = !scene_dirs.empty();
+  if (hard && planners_option->count() == 0) planner_list = "soo,soo-auto,rrtconnect";
+  if (hard && out_option->count() == 0) out = std::string(MANIKIN_SOURCE_DIR) + "/docs/hard-scenes.md";
+  std::string command = "compare_planners";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  const auto wall_start = std::chrono::steady_clock::now();
   std::vector<std::string> planners;
   {
     std::stringstream list(planner_list);
@@ -420,6 +744,14 @@ int main(int argc, char** argv) {
   const fs::path root = MANIKIN_SOURCE_DIR;
   std::vector<fs::path> paths;
   for (const std::string& f : files) paths.emplace_back(f);
+  for (const std::string& d : scene_dirs) {
+    const std::vector<fs::path> found = yaml_files(d);
+    if (found.empty()) {
+      std::cerr << "compare_planners: no *.yaml under " << d << "\n";
+      return 2;
+    }
+    paths.insert(paths.end(), found.begin(), found.end());
+  }
   if (paths.empty()) paths = example_files(root);
   if (paths.empty()) {
     std::cerr << "compare_planners: no scenario files (none given, none under " << (root / "examples") << ")\n";
@@ -430,14 +762,32 @@ int main(int argc, char** argv) {
   for (const fs::path& path : paths) {
     SceneReport report;
     report.label = relative_label(path, root);
+    report.name = path.stem().string();
     std::cerr << report.label << ":";
+    if (const std::vector<fs::path> missing = missing_files(path); !missing.empty()) {
+      report.skipped = "needs " + relative_label(missing.front().lexically_normal(), root);
+      if (missing.size() > 1) report.skipped += " (and " + std::to_string(missing.size() - 1) + " more files)";
+      report.skipped += ", which is absent (the shared data beside the clone)";
+      std::cerr << " skipped: " << report.skipped << "\n";
+      scenes.push_back(std::move(report));
+      continue;
+    }
     try {
       Scenario base = load_scenario(path.string());
       const std::vector<ScriptedAction> script = base.interventions;
       base.interventions.clear();  // no scripted help, except for soo-scripted
       if (step_override > 0.0) base.soo.step = step_override;
       report.name = base.name.empty() ? path.stem().string() : base.name;
+      report.description = base.description;
+      report.manikin = base.manikin.has_value();
       report.robot = base.robot.name;
+      // The hard-scene budget: soo-auto's escape and whole run, rrtconnect's time_limit.
+      const double budget = budget_override > 0.0 ? budget_override : base.escape.time_limit;
+      if (hard) {
+        base.escape.time_limit = budget;
+        base.rrt.time_limit = budget;
+        report.budget = budget;
+      }
       report.dof = base.robot.model.num_dof();
       report.step = base.soo.step;
       report.resolution = base.collision.resolution;
@@ -458,7 +808,10 @@ int main(int argc, char** argv) {
           Scenario s = base;  // one untimed warm-up run (caches, OMPL's first-use set-up)
           if (scripted) s.interventions = script;
           s.escape.seed = s.rrt.seed = seed + 100000u;
-          (void)plan_scenario(s, world, planner);
+          RunOptions warm;
+          warm.planner = planner;
+          if (hard && planner == "soo-auto") warm.stop = StopCondition::after(budget);
+          (void)plan_scenario(s, world, warm);
         } catch (const InputError& e) {
           // This planner refuses the scene (say RRT-Connect and a task with an orientation):
           // say so in its row, run the others.
@@ -475,7 +828,7 @@ int main(int argc, char** argv) {
           s.escape.seed = seed + static_cast<unsigned>(i);
           s.rrt.seed = seed + static_cast<unsigned>(i);
           s.rrt.simplify = true;
-          results.push_back(run_once(s, world, fine, planner));
+          results.push_back(run_once(s, world, fine, planner, hard ? budget : 0.0));
           if (verbose) {
             const Run& r = results.back();
             std::fprintf(stderr, "\n  %s seed %u: %s%s, %.3f ms (CPU %.3f), joint %.3f rad, EE %.1f cm, %d stalls%s",
@@ -494,14 +847,15 @@ int main(int argc, char** argv) {
     scenes.push_back(std::move(report));
   }
 
-  const std::string md = markdown(scenes, runs);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const std::string md = hard ? markdown_hard(scenes, runs, command, wall_s, budget_override, source_state(root)) : markdown(scenes, runs);
   std::cout << md;
   if (write) {
     fs::path md_path = out;
     fs::path csv_path = md_path;
     csv_path.replace_extension(".csv");
     write_atomically(md_path, md);
-    write_atomically(csv_path, csv(scenes));
+    write_atomically(csv_path, hard ? csv_hard(scenes) : csv(scenes));
     std::cerr << "wrote " << md_path.string() << " and " << csv_path.string() << "\n";
   }
   int failures = 0;

@@ -14,7 +14,7 @@ import sys
 # layer -> (rank, headers in include/manikin/, source folder under src/)
 LAYERS = {
     "core": (0, ["core.hpp", "text.hpp", "stop.hpp"], None),
-    "kinematics": (1, ["kinematics.hpp"], "kinematics"),
+    "kinematics": (1, ["kinematics.hpp", "comfort.hpp"], "kinematics"),
     "body": (2, ["robot.hpp", "anthropometry.hpp", "manikin.hpp"], "body"),
     "scene": (2, ["scene.hpp", "mesh_file.hpp"], "scene"),
     "collision": (3, ["collision.hpp"], "collision"),

@@ -10,6 +10,6 @@ tolerance: 2
 obstacles:
   - {type: triangle, name: wing_left, vertices: [[35, -5, 40], [32, -3, 27], [18, -2, 37]], thickness: 1}
   - {type: triangle, name: wing_right, vertices: [[35, -5, 40], [32, -3, 27], [29, 10, 37]], thickness: 1}
-planner: {algorithm: soo, step: 0.1 rad, resolution: 0.2}
+planner: {algorithm: soo, objective: distance, step: 0.1 rad, resolution: 0.2}
 interventions:
   - {on_stall: 1, set_step: 0.06 rad}

@@ -13,4 +13,4 @@ tolerance: 2
 obstacles:
   - {type: box, name: block, center: [32, 39, 0], size: [10, 5, 4], rotation: [0, 0, -145]}
   - {type: triangle, name: triangle, vertices: [[39, 35], [49, 32], [44, 42]], thickness: 4}
-planner: {algorithm: soo, step: 0.08 rad, resolution: 0.2}
+planner: {algorithm: soo, objective: distance, step: 0.08 rad, resolution: 0.2}

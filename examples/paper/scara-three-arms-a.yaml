@@ -12,4 +12,4 @@ obstacles:
   - {type: box, name: block, center: [26, 2, 0], size: [5, 6, 4]}
   - {type: triangle, name: triangle_a, vertices: [[20, 7], [26, 9], [20, 15]], thickness: 4}
   - {type: triangle, name: triangle_b, vertices: [[31, -17], [39, -18], [36, -8]], thickness: 4}
-planner: {algorithm: soo, step: 0.1 rad, resolution: 0.2}
+planner: {algorithm: soo, objective: distance, step: 0.1 rad, resolution: 0.2}

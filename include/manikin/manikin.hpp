@@ -49,6 +49,7 @@
 #pragma once
 
 #include "manikin/anthropometry.hpp"
+#include "manikin/comfort.hpp"
 #include "manikin/robot.hpp"
 
 namespace manikin {
@@ -95,6 +96,14 @@ Robot make_manikin(const Member& member);
 // Throws std::invalid_argument for another name.
 VecX manikin_posture(const KinematicModel& model, const std::string& name);
 inline const std::vector<std::string> kManikinPostures = {"standing", "sitting"};
+
+// The manikin's joint comfort (comfort.hpp): neutral angles of a relaxed posture (trunk and
+// neck upright, the upper arm 10 deg forward and 10 deg out, the elbow bent 45 deg, wrists
+// straight; standing legs straight, seated hips and knees at 90 deg) and per-joint weights that
+// set the recruitment order: forearm and wrist 1, elbow 1, shoulder 2-3, neck 3-6, trunk
+// flexion 10, trunk side bend and twist 30, legs 100 standing and 1000 seated. The neutral
+// angles and weights are this project's choice (Marler et al. give the form, not these values).
+ComfortModel manikin_comfort(const KinematicModel& model, bool sitting);
 
 // Places a manikin in the scene: the pelvis above `floor_point` (its z is the floor's height
 // under the feet), the body turned by `facing` (rad) about the vertical (0: looking along

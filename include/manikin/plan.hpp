@@ -7,11 +7,13 @@
 #pragma once
 
 #include "manikin/collision.hpp"
+#include "manikin/comfort.hpp"
 #include "manikin/goal.hpp"
 #include "manikin/path.hpp"
 #include "manikin/stop.hpp"
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +26,9 @@ struct PlanProblem {
   const CollisionModel* world = nullptr;  // robot + scene + continuous-motion resolution
   VecX start;
   Goal goal;
+  // The robot's joint comfort (comfort.hpp): SOO's comfort objective and the choice among goal
+  // postures use it; empty: no comfort (every planner then ranks by the goal alone).
+  ComfortModel comfort;
 };
 GoalError goal_error(const PlanProblem& problem, const Frame& end_effector);
 // The frame the problem's goal moves (goal_frame of the world's model).
@@ -31,8 +36,22 @@ int goal_frame(const PlanProblem& problem);
 // The end-effector frame of a posture (forward kinematics into `kin`).
 const Frame& end_effector_frame(const PlanProblem& problem, KinematicData& kin, const VecX& q);
 
+// What SOO ranks its candidates by. distance: the design paper's rule, the goal error alone.
+// comfort: the goal error plus the posture's discomfort (comfort.hpp) and the recruitment cost
+// of the joint a candidate moves, weighted by comfort_weight (m per unit of discomfort) and
+// faded out linearly inside comfort_radius of the goal, so that the last approach is the
+// paper's rule and discomfort cannot hold the hand off the target:
+//   cost(c) = e(c) + comfort_weight * min(1, e(c) / comfort_radius) *
+//             (D(c) + sum_j weight_j |c_j - q_j| / range_j)
+// With an empty ComfortModel, comfort ranks as distance does.
+enum class SooObjective { distance, comfort };
+std::string to_string(SooObjective o);  // "distance", "comfort"
+
 struct SooOptions {
   double step = 0.1;              // rad (or m for prismatic joints)
+  SooObjective objective = SooObjective::distance;
+  double comfort_weight = 0.03;   // m per unit of discomfort
+  double comfort_radius = 0.2;   // m
   int max_iterations = 20000;
   bool full_neighbourhood = false;  // all 3^n - 1 neighbours (n <= 4) instead of q +/- dq per joint
   int max_stalls = 50;            // give up after this many stalls
@@ -118,6 +137,7 @@ struct TaskOutcome {
   int iterations = 0;
   double final_distance = 0.0;   // m
   double final_angle = 0.0;      // rad
+  double final_discomfort = std::numeric_limits<double>::quiet_NaN();  // D at the task's end
   double elapsed_ms = 0.0;
   double duration = 0.0;         // s as the task set it (0: not given)
   double load = 0.0;             // N at the hand
@@ -131,6 +151,7 @@ struct PlanResult {
   int iterations = 0;
   double final_distance = 0.0;   // m (GoalError::distance at the end)
   double final_angle = 0.0;      // rad (GoalError::angle at the end; 0 for a plain reach)
+  double final_discomfort = std::numeric_limits<double>::quiet_NaN();  // D of the last posture (NaN: no comfort model)
   std::vector<StallRecord> stalls;
   int stall_count = 0;           // stalls of the run (records can be more: several answers to one)
   std::vector<VecX> path;        // postures, first = start

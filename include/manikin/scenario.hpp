@@ -76,7 +76,12 @@ struct Scenario {
   EvaluationSpec evaluation;
 
   std::string planner = "soo";   // soo | soo-auto | rrtconnect
-  SooOptions soo;
+  // SOO's options; a scenario ranks by comfort unless it asks for the paper's distance rule.
+  SooOptions soo = [] {
+    SooOptions o;
+    o.objective = SooObjective::comfort;
+    return o;
+  }();
   CollisionOptions collision;
   EscapeOptions escape;
   RrtOptions rrt;

@@ -16,6 +16,10 @@
 namespace manikin {
 
 
+// The joint comfort of the scenario's robot: the manikin's (manikin_comfort, seated or
+// standing), or for another robot its neutral posture with weight 1 on every joint.
+ComfortModel scenario_comfort(const Scenario& scenario);
+
 // The planning question of one task (default: the first) in a collision world built from the
 // scenario, starting at `start` (empty: the scenario's start).
 PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world, size_t task = 0,

@@ -389,6 +389,41 @@ VecX manikin_posture(const KinematicModel& model, const std::string& name) {
   return q;
 }
 
+ComfortModel manikin_comfort(const KinematicModel& model, bool sitting) {
+  ComfortModel c = uniform_comfort(model, VecX::Zero(model.num_dof()));
+  // (joint, neutral deg, weight). The weights make the recruitment order: the hand and the
+  // forearm first, then the elbow and the shoulder, the neck, the trunk's flexion, its side
+  // bend and twist, and the legs last (seated far last: the seat holds them).
+  struct Entry {
+    const char* joint;
+    double neutral_deg;
+    double weight;
+  };
+  const double legs = sitting ? 1000.0 : 100.0;
+  const Entry trunk[] = {{"lumbar_flexion", 0, 10}, {"lumbar_lateral_bend", 0, 30}, {"lumbar_rotation", 0, 30},
+                         {"neck_flexion", 0, 3},    {"neck_lateral_bend", 0, 6},    {"neck_rotation", 0, 3}};
+  auto set = [&](const std::string& joint, double deg, double weight) {
+    const int d = model.dof_index(joint);
+    if (d < 0) throw std::invalid_argument("not a manikin: no joint '" + joint + "'");
+    c.neutral[d] = deg * pi / 180.0;
+    c.weight[d] = weight;
+  };
+  for (const Entry& e : trunk) set(e.joint, e.neutral_deg, e.weight);
+  for (const char* side : {"r_", "l_"}) {
+    const std::string s(side);
+    const Entry arm[] = {{"shoulder_flexion", 10, 2}, {"shoulder_abduction", 10, 3}, {"shoulder_rotation", 0, 2},
+                         {"elbow_flexion", 45, 1},    {"forearm_pronation", 0, 1},   {"wrist_flexion", 0, 1},
+                         {"wrist_deviation", 0, 1}};
+    for (const Entry& e : arm) set(s + e.joint, e.neutral_deg, e.weight);
+    const Entry leg[] = {{"hip_flexion", sitting ? 90.0 : 0.0, legs}, {"hip_abduction", 0, legs},
+                         {"hip_rotation", 0, legs}, {"knee_flexion", sitting ? 90.0 : 0.0, legs}};
+    for (const Entry& e : leg) set(s + e.joint, e.neutral_deg, e.weight);
+    // A straight knee or elbow rests on its ligaments: no limit term at full extension.
+    for (const char* joint : {"knee_flexion", "elbow_flexion"}) c.lower_gain[model.dof_index(s + joint)] = 0.0;
+  }
+  return c;
+}
+
 double place_manikin(Robot& robot, const Vec3& floor_point, double facing, bool sitting, double seat_height) {
   const KinematicModel& model = robot.model;
   const ManikinFrames F = manikin_frames(model);

@@ -72,6 +72,16 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
   j["iterations"] = result.iterations;
   j["final_distance"] = result.final_distance;
   j["final_angle"] = result.final_angle;
+  j["objective"] = result.planner == "rrtconnect" ? "path" : to_string(scenario.soo.objective);
+  j["final_discomfort"] = result.final_discomfort;
+  {
+    // Joints that end within 3 deg (or 3 mm) of a limit: a posture a person avoids.
+    nlohmann::json near = nlohmann::json::array();
+    if (!result.path.empty() && result.path.back().size() == scenario.robot.model.num_dof())
+      for (int d : joints_near_limit(scenario.robot.model, result.path.back()))
+        near.push_back(scenario.robot.model.dof_names()[static_cast<size_t>(d)]);
+    j["joints_near_limit"] = near;
+  }
   nlohmann::json stalls = nlohmann::json::array();
   for (const StallRecord& s : result.stalls) {
     stalls.push_back({{"iteration", s.iteration},
@@ -129,6 +139,7 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
       tj["iterations"] = o.iterations;
       tj["final_distance"] = o.final_distance;
       tj["final_angle"] = o.final_angle;
+      tj["final_discomfort"] = o.final_discomfort;
       tj["elapsed_ms"] = o.elapsed_ms;
     }
     tasks.push_back(tj);

@@ -724,7 +724,15 @@ void read_planner(const Context& ctx, const Map& top, Scenario& s) {
   if (!pn) return;
   Map m(ctx, *pn, "planner");
   m.allow({"algorithm", "step", "max_iterations", "neighbourhood", "max_stalls", "resolution", "self_collision",
-           "escape", "rrt", "active"});
+           "escape", "rrt", "active", "objective", "comfort_weight"});
+  if (auto v = m.find("objective"))
+    s.soo.objective = ctx.choice(*v, "planner objective", {"comfort", "distance"}) == "distance" ? SooObjective::distance
+                                                                                               : SooObjective::comfort;
+  if (auto v = m.find("comfort_weight")) {
+    s.soo.comfort_weight = ctx.length(*v, "planner.comfort_weight");
+    if (!(s.soo.comfort_weight >= 0.0) || s.soo.comfort_weight > 10.0)
+      ctx.fail(*v, "'planner.comfort_weight' must be a length from 0 to 10 m (per unit of discomfort), got " + describe(*v));
+  }
   if (auto v = m.find("active")) s.soo.active_dofs = read_active(ctx, *v, "planner.active", s.robot.model);
   const int big = std::numeric_limits<int>::max();
   if (auto v = m.find("algorithm")) s.planner = ctx.choice(*v, "planner algorithm", kPlanners);

@@ -377,6 +377,61 @@ double distance_to_target(const PlanProblem& problem, KinematicData& kin, const 
   return (kin.frames[goal_frame(model, problem.goal.frame)].p - problem.goal.target).norm();
 }
 
+// A goal posture moved toward comfort without leaving the target: steps down the gradient of
+// the discomfort D (comfort.hpp) projected into the null space of the goal frame's Jacobian
+// (damped), each followed by IK to remove the drift, kept only while D falls and IK holds the
+// goal. Over the joints `dofs`; `q` converged on the goal.
+VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q_in,
+                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation) {
+  const KinematicModel& model = problem.world->kinematics();
+  const ComfortModel& comfort = problem.comfort;
+  const int k = static_cast<int>(dofs.size());
+  const int rows = ik.orientation && rotation ? 6 : 3;
+  VecX q = q_in;
+  double d_here = discomfort(model, comfort, q);
+  MatX J(6, model.num_dof());
+  MatX Ja(rows, k);
+  VecX g(k);
+  double alpha = 0.15;  // rad: the largest joint change of one null-space step
+  for (int it = 0; it < 24 && alpha > 1e-3; ++it) {
+    // Gradient of D over the active joints (central differences of each joint's own term).
+    for (int c = 0; c < k; ++c) {
+      const int d = dofs[c];
+      VecX qp = q, qm = q;
+      const double h = 1e-4;
+      qp[d] += h;
+      qm[d] -= h;
+      g[c] = (joint_discomfort(model, comfort, qp, d) - joint_discomfort(model, comfort, qm, d)) / (2 * h);
+    }
+    if (g.cwiseAbs().maxCoeff() <= 0.0) break;
+    forward_kinematics(model, kin, q);
+    frame_jacobian(model, kin, frame, J);
+    for (int c = 0; c < k; ++c) {
+      Ja.col(c) = J.col(dofs[c]).head(rows);
+      if (rows == 6) Ja.col(c).tail<3>() *= ik.orientation_weight;
+    }
+    MatX A = Ja * Ja.transpose();
+    A.diagonal().array() += 1e-4;
+    const VecX z = -g;
+    const VecX nz = z - Ja.transpose() * A.ldlt().solve(Ja * z);
+    const double big = nz.cwiseAbs().maxCoeff();
+    if (!(big > 1e-12)) break;
+    VecX trial = q;
+    for (int c = 0; c < k; ++c)
+      trial[dofs[c]] = std::clamp(q[dofs[c]] + alpha * nz[c] / big, model.lower_limits()[dofs[c]], model.upper_limits()[dofs[c]]);
+    const IkResult r = solve_ik(model, kin, frame, problem.goal.target, trial, ik, rotation, &dofs);
+    const double d_new = r.converged ? discomfort(model, comfort, r.q) : std::numeric_limits<double>::infinity();
+    if (r.converged && model.within_limits(r.q) && d_new < d_here) {
+      q = r.q;
+      d_here = d_new;
+      alpha = std::min(0.3, alpha * 1.5);
+    } else {
+      alpha *= 0.5;
+    }
+  }
+  return q;
+}
+
 }  // namespace
 
 // ---- goal postures -----------------------------------------------------------------------
@@ -421,15 +476,26 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
   const bool have_reference = problem.start.size() == n;
   const int local = have_reference ? max_attempts / 2 : 0;
   std::normal_distribution<double> gauss(0.0, 1.0);
+  // With a comfort model: the first seeds are the comfortable posture itself and near it, each
+  // solution is moved toward comfort in the null space of the goal, and the goals come back
+  // least uncomfortable first (a goal posture is where the motion ends: the one a person
+  // would take, not the first IK happened to find).
+  const bool comfort = !problem.comfort.empty() && problem.comfort.neutral.size() == n;
+  const int comfortable_seeds = comfort ? std::min(8, max_attempts / 4) : 0;
   for (int a = 0; a < max_attempts + local && static_cast<int>(out.size()) < count; ++a) {
-    if (a >= max_attempts) {
+    if (a < comfortable_seeds) {
+      const double spread = 0.1 * a;  // rad
+      for (int d : dofs)
+        q0[d] = std::clamp(problem.comfort.neutral[d] + (a == 0 ? 0.0 : spread * gauss(rng)), lo[d], hi[d]);
+    } else if (a >= max_attempts) {
       const double spread = 0.6 * static_cast<double>(a - max_attempts) / std::max(1, local);  // rad
       for (int d : dofs) q0[d] = std::clamp(problem.start[d] + spread * gauss(rng), lo[d], hi[d]);
     } else {
       for (int d : dofs) q0[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
     }
-    const IkResult r = solve_ik(model, kin, frame, problem.goal.target, q0, ik, rotation, &dofs);
+    IkResult r = solve_ik(model, kin, frame, problem.goal.target, q0, ik, rotation, &dofs);
     if (!r.converged || !model.within_limits(r.q)) continue;
+    if (comfort) r.q = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation);
     if (problem.goal.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)
       continue;
     // solve_ik clamps every joint into its limits first: a start outside them would move one.
@@ -437,6 +503,13 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
     if (near_any(out, r.q, kDuplicateTolerance)) continue;
     if (in_collision(world, cd, r.q)) continue;
     out.push_back(r.q);
+  }
+  if (comfort) {
+    std::vector<std::pair<double, VecX>> ranked;
+    for (VecX& q : out) ranked.emplace_back(discomfort(model, problem.comfort, q), std::move(q));
+    std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    out.clear();
+    for (auto& [d, q] : ranked) out.push_back(std::move(q));
   }
   return out;
 }

@@ -18,6 +18,8 @@ std::string to_string(PlanStatus s) {
   return "?";
 }
 
+std::string to_string(SooObjective o) { return o == SooObjective::comfort ? "comfort" : "distance"; }
+
 std::string to_string(StallKind k) {
   switch (k) {
     case StallKind::repeated_posture: return "repeated_posture";
@@ -79,6 +81,7 @@ void finish_result(const PlanProblem& problem, PlanResult& result) {
     const GoalError e = goal_error(problem, end_effector_frame(problem, data.kin, result.path.back()));
     result.final_distance = e.distance;
     result.final_angle = e.angle;
+    if (!problem.comfort.empty()) result.final_discomfort = discomfort(km, problem.comfort, result.path.back());
   }
   const auto t0 = std::chrono::steady_clock::now();
   result.collision_free = path_is_free(world, data, result.path);

@@ -124,6 +124,10 @@ std::vector<int> active_offsets(int n, const std::vector<int>& active, bool full
 
 }  // namespace
 
+// Rank offset of the candidates that do not bring the hand closer (comfort objective): larger
+// than any downhill rank (a distance plus a comfort cost, metres).
+constexpr double kUphill = 1e12;
+
 struct SooPlanner::Impl {
   PlanProblem problem;
   SooOptions options;
@@ -158,10 +162,82 @@ struct SooPlanner::Impl {
   double observe_interval_s = 0.0;
   Clock::time_point last_observed{};
 
+  // The comfort objective: on when asked for and the problem has a comfort model.
+  bool comfort = false;
+  VecX range;                             // comfort_range per joint
+  // The comfort objective's extra neighbour: the lattice move nearest the direction in which
+  // weighted least-norm IK would move the hand toward the goal, the joints weighted by their
+  // comfort weights (the arm moves before the trunk, as a person's would); several joints in
+  // one step, so the hand can rise over an edge with the elbow and the shoulder together.
+  int combined = -1;                      // its candidate index (the last row of offsets)
+  std::vector<int> movable;               // joints with a neighbour move
+  MatX jac;                               // 6 x n
+  VecX joint_d;                           // joint_discomfort at q, per joint
+
   Impl(const PlanProblem& p, const SooOptions& o)
       : problem(p), options(o), world(*p.world), km(world.kinematics()), n(km.num_dof()),
         ee(goal_frame(km, p.goal.frame)), data(world), snapshot_kin(km), q(p.start), step(o.step),
-        lattice(n) {}
+        lattice(n) {
+    comfort = o.objective == SooObjective::comfort && !p.comfort.empty() && p.comfort.neutral.size() == n &&
+              p.comfort.weight.size() == n && o.comfort_weight > 0.0;
+    if (comfort) {
+      range.resize(n);
+      for (int d = 0; d < n; ++d) range[d] = comfort_range(km, d);
+    }
+  }
+
+  // D(q) and its per-joint parts, for the posture the planner is at.
+  void update_discomfort() {
+    if (!comfort || q.size() != n) return;
+    joint_d.resize(n);
+    for (int d = 0; d < n; ++d) joint_d[d] = joint_discomfort(km, problem.comfort, q, d);
+  }
+
+  // Fills the combined move's row of offsets; false when there is none worth trying (no
+  // position goal, a direction along one axis only, or a zero step).
+  bool fill_combined() {
+    int* row = &offsets[static_cast<size_t>(combined) * n];
+    std::fill(row, row + n, 0);
+    if (subgoals.empty() && problem.goal.kind != GoalKind::reach) return false;
+    const Vec3 target = subgoals.empty() ? problem.goal.target : subgoals.back();
+    frame(q);
+    const Vec3 e = target - data.kin.frames[ee].p;
+    if (!(e.norm() > 0.0)) return false;
+    frame_jacobian(km, data.kin, ee, jac);
+    const int k = static_cast<int>(movable.size());
+    MatX Jw(3, k);
+    for (int c = 0; c < k; ++c) {
+      const int d = movable[c];
+      Jw.col(c) = jac.col(d).head<3>() / std::max(1e-9, problem.comfort.weight[d]);  // J W^-1
+    }
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    for (int c = 0; c < k; ++c) A += Jw.col(c) * jac.col(movable[c]).head<3>().transpose();
+    A.diagonal().array() += 1e-4;
+    const Vec3 y = A.ldlt().solve(e);
+    VecX dq = Jw.transpose() * y;  // W^-1 J^T (J W^-1 J^T + l^2)^-1 e
+    const double big = dq.cwiseAbs().maxCoeff();
+    if (!(big > 0.0)) return false;
+    int moved = 0;
+    for (int c = 0; c < k; ++c) {
+      const double v = dq[c] / big;
+      const int o = v >= 0.5 ? 1 : v <= -0.5 ? -1 : 0;
+      row[movable[c]] = o;
+      moved += o != 0;
+    }
+    return moved >= 2;
+  }
+
+  // The comfort part of a candidate's rank: the change of discomfort D(cand) - D(q) over the
+  // joints the offset moves, plus their recruitment cost, faded inside comfort_radius.
+  double comfort_cost(const int* off, double error) const {
+    double d = 0.0;
+    for (int i = 0; i < n; ++i)
+      if (off[i] != 0)
+        d += joint_discomfort(km, problem.comfort, cand, i) - joint_d[i] +
+             problem.comfort.weight[i] * std::abs(off[i]) * step / range[i];
+    const double fade = options.comfort_radius > 0.0 ? std::min(1.0, error / options.comfort_radius) : 1.0;
+    return options.comfort_weight * fade * d;
+  }
 
   const Frame& frame(const VecX& x) {
     forward_kinematics(km, data.kin, x);
@@ -278,6 +354,7 @@ struct SooPlanner::Impl {
           rec.effect = "rejected: the motion to the posture collides";
         } else {
           q = act.posture;
+          update_discomfort();
           result.path.push_back(q);
           rec.effect = "posture replaced";
           rec.applied = true;
@@ -291,6 +368,7 @@ struct SooPlanner::Impl {
           result.path.push_back(q);
           ++done_count;
         }
+        update_discomfort();
         rec.applied = done_count > 0;
         rec.effect = "followed " + std::to_string(done_count) + " of " + std::to_string(act.postures.size()) +
                      " guide postures";
@@ -346,9 +424,17 @@ struct SooPlanner::Impl {
         finish(SooState::cancelled);
         break;
       }
-      // Candidates q +/- dq: within limits, ranked by end-effector distance to the target.
+      // Candidates q +/- dq: within limits, ranked by end-effector distance to the target (the
+      // paper's rule). With the comfort objective, the candidates that bring the hand closer
+      // come first, ranked by distance plus the comfort cost of the move; the others follow by
+      // distance alone. So SOO goes downhill whenever the paper's SOO could, and discomfort
+      // only chooses among the ways down: it cannot make a local minimum of its own.
+      double here = 0.0;
+      if (comfort) here = subgoals.empty() ? goal_error(problem.goal, frame(q)).cost : (frame(q).p - subgoals.back()).norm();
       int valid = 0;
+      const bool try_combined = comfort && combined >= 0 && fill_combined();
       for (int c = 0; c < ncand; ++c) {
+        if (c == combined && !try_combined) continue;
         const int* off = &offsets[static_cast<size_t>(c) * n];
         bool inside = true;
         for (int i = 0; i < n; ++i) {
@@ -358,7 +444,12 @@ struct SooPlanner::Impl {
         if (!inside) continue;
         // Guide points are positions; the task's own goal may add an orientation or be a gaze.
         const Frame& f = frame(cand);
-        order[valid++] = {subgoals.empty() ? goal_error(problem.goal, f).cost : (f.p - subgoals.back()).norm(), c};
+        double cost = subgoals.empty() ? goal_error(problem.goal, f).cost : (f.p - subgoals.back()).norm();
+        if (comfort) {
+          // Downhill: rank key in [0, inf) offset below every uphill key (which are shifted up).
+          cost = cost < here ? cost + comfort_cost(off, cost) : kUphill + cost;
+        }
+        order[valid++] = {cost, c};
       }
       std::sort(order.begin(), order.begin() + valid);
       // Keep the closest candidate whose motion is collision-free, even if it is further
@@ -376,6 +467,9 @@ struct SooPlanner::Impl {
       }
       const int* off = &offsets[static_cast<size_t>(chosen) * n];
       for (int j = 0; j < n; ++j) q[j] += off[j] * step;
+      if (comfort)
+        for (int j = 0; j < n; ++j)
+          if (off[j] != 0) joint_d[j] = joint_discomfort(km, problem.comfort, q, j);
       lattice.move(off);
       ++result.iterations;
       ++moves;
@@ -403,9 +497,23 @@ SooPlanner::SooPlanner(const PlanProblem& problem, const SooOptions& options) {
   m.result.path.push_back(m.q);
   m.offsets = active_offsets(n, options.active_dofs, options.full_neighbourhood);
   m.ncand = static_cast<int>(m.offsets.size()) / std::max(1, n);
+  if (m.comfort && n > 1) {
+    for (int d = 0; d < n; ++d)
+      for (int c = 0; c < m.ncand; ++c)
+        if (m.offsets[static_cast<size_t>(c) * n + d] != 0) {
+          m.movable.push_back(d);
+          break;
+        }
+    if (m.movable.size() >= 2) {
+      m.combined = m.ncand++;
+      m.offsets.resize(static_cast<size_t>(m.ncand) * n, 0);
+      m.jac.resize(6, n);
+    }
+  }
   m.order.resize(static_cast<size_t>(m.ncand));
   m.cand.resize(n);
   m.lattice.reset(0);
+  m.update_discomfort();
   m.result.status = PlanStatus::limit;
   if (m.q.size() != n || !m.km.within_limits(m.q) || in_collision(m.world, m.data, m.q)) {
     StallRecord rec;

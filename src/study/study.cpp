@@ -58,7 +58,15 @@ PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world, 
   problem.world = &world;
   problem.start = start.size() ? start : scenario.start;
   problem.goal = t.goal;
+  problem.comfort = scenario_comfort(scenario);
   return problem;
+}
+
+ComfortModel scenario_comfort(const Scenario& scenario) {
+  const KinematicModel& km = scenario.robot.model;
+  if (scenario.manikin) return manikin_comfort(km, scenario.stance == "sitting");
+  if (scenario.robot.neutral.size() == km.num_dof()) return uniform_comfort(km, scenario.robot.neutral);
+  return uniform_comfort(km, VecX::Zero(km.num_dof()));
 }
 
 PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
@@ -131,6 +139,7 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
     out.iterations = r.iterations;
     out.final_distance = r.final_distance;
     out.final_angle = r.final_angle;
+    out.final_discomfort = r.final_discomfort;
     out.elapsed_ms = r.elapsed_ms;
     out.stalls = static_cast<int>(r.stalls.size());
     joined.path.insert(joined.path.end(), r.path.begin() + (r.path.empty() ? 0 : 1), r.path.end());
@@ -147,6 +156,7 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
     joined.step = r.step;
     joined.final_distance = r.final_distance;
     joined.final_angle = r.final_angle;
+    joined.final_discomfort = r.final_discomfort;
     joined.collision_free = joined.collision_free && r.collision_free;
     if (!r.path.empty()) q = r.path.back();
     if (r.status != PlanStatus::reached) {
