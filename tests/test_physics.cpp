@@ -706,8 +706,15 @@ TEST(PhysicsMjcf, KitchenExportAndReplay) {
   const PhysicsModel model(s.robot, s.scene);
   PhysicsData data(model);
   const ReplayResult r = replay(model, data, tr);
-  EXPECT_FALSE(r.in_contact()) << r.contacts.front().robot_geom << " / " << r.contacts.front().other_geom;
-  EXPECT_LT(r.max_joint_error, 1e-3);
+  // The cupboard, its door and the counter are triangles in MuJoCo as in our checks: the hand
+  // passes them. The mug alone is its convex hull there (its handle's hole filled), so a hand
+  // that takes the mug by the handle, free for our triangles, may touch that hull, and only it.
+  bool mug_touched = false;
+  for (const ReplayContact& c : r.contacts) {
+    EXPECT_EQ(c.other_geom, "mug") << c.robot_geom << " / " << c.other_geom;
+    mug_touched = mug_touched || c.other_geom == "mug";
+  }
+  if (!mug_touched) EXPECT_LT(r.max_joint_error, 1e-3);
   MjcfOptions hull;
   hull.mesh_collision = MjcfOptions::MeshCollision::convex_hull;
   const PhysicsModel filled(s.robot, s.scene, hull);

@@ -47,10 +47,18 @@ std::string num(double v, int precision = 3) {
 // ---- manikin plan ------------------------------------------------------------------------
 
 struct PlanArgs {
-  std::string file, step, planner, out;
+  std::string file, step, planner, out, objective;
   std::vector<std::string> intervene;
   bool json = false;
+  std::optional<unsigned> seed;
 };
+
+// --seed: the random seed of the escape and of RRT-Connect (each derives its own streams).
+void apply_seed(Scenario& s, const std::optional<unsigned>& seed) {
+  if (!seed) return;
+  s.escape.seed = *seed;
+  s.rrt.seed = *seed;
+}
 
 // The output folder of a scenario: --out, or out/<scenario name>; it must not be a file.
 fs::path output_dir(const Scenario& s, const std::string& out) {
@@ -94,6 +102,8 @@ int run_plan(const PlanArgs& a) {
     s.soo.step = step;
   }
   for (const std::string& text : a.intervene) s.interventions.push_back(parse_intervention(s, text, "--intervene"));
+  apply_seed(s, a.seed);
+  if (!a.objective.empty()) s.soo.objective = a.objective == "distance" ? SooObjective::distance : SooObjective::comfort;
   const std::string planner = a.planner.empty() ? s.planner : a.planner;
   const fs::path dir = output_dir(s, a.out);
 
@@ -360,10 +370,12 @@ struct EvaluateArgs {
   std::string file, out, members;
   bool json = false;
   int threads = 0;
+  std::optional<unsigned> seed;
 };
 
 int run_evaluate(const EvaluateArgs& a) {
-  const Scenario s = load_scenario(a.file);
+  Scenario s = load_scenario(a.file);
+  apply_seed(s, a.seed);
   std::vector<std::string> members;
   if (!a.members.empty()) {
     // "female P5; female P95" (members contain spaces, so ';' separates them)
@@ -473,6 +485,10 @@ int main(int argc, char** argv) {
                    "scripted intervention, as in the scenario's 'interventions' list: "
                    "\"{on_stall: 1, set_step: 0.06 rad}\" (repeatable)");
   plan->add_flag("--json", plan_args.json, "print result.json instead of the summary line");
+  plan->add_option("--seed", plan_args.seed, "random seed of the escape (soo-auto) and of RRT-Connect (default: the scenario's)");
+  plan->add_option("--objective", plan_args.objective,
+                   "what SOO ranks by: comfort (distance plus discomfort, the default) or distance (the paper's rule)")
+      ->check(CLI::IsMember({"comfort", "distance"}));
 
   PoseArgs pose_args;
   CLI::App* pose = app.add_subcommand("pose", "print the 4x4 pose of every frame and of the end effector");
@@ -507,6 +523,7 @@ int main(int argc, char** argv) {
                            "cores; 1: one after another; the numbers are the same)")
       ->check(CLI::Range(0, 1024));
   evaluate_cmd->add_flag("--json", evaluate_args.json, "print evaluation.json instead of the summary");
+  evaluate_cmd->add_option("--seed", evaluate_args.seed, "random seed of the escape and of RRT-Connect (default: the scenario's)");
 
   ExportArgs export_args;
   CLI::App* export_cmd = app.add_subcommand("export-mjcf", "write the scenario's robot and scene as a MuJoCo model (MJCF)");

@@ -18,3 +18,4 @@ interventions:
   - {on_stall: 1, set_step: 1.5}
   - {on_stall: 2, set_step: 0.75}
   - {on_stall: 3, set_step: 0.4}
+  - {on_stall: 4, set_step: 0.2}

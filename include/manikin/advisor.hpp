@@ -80,8 +80,15 @@ class OffsetAdvisor : public Advisor {
 // which plain SOO reaches), returned as a joint-space guide. Over the stalled run's joints
 // (StallContext::options->active_dofs): the others keep the trapped posture's values. Honours
 // the run's stop condition (StallContext::stop). Defined in src/plan/escape.cpp.
+//
+// One time budget for the whole plan: every stall draws on what the earlier escapes left, and
+// within a stall a failed attempt is retried with a new seed while budget remains, so one
+// unlucky tree does not end the plan. The escape's path is simplified by OMPL's full schedule
+// (vertex reduction, shortcuts, collapsing), as RRT-Connect's own path is. Its random streams
+// are derived from its seed with salts of its own: at equal seeds the escape and the
+// RRT-Connect baseline draw different numbers, so comparisons are independent.
 struct EscapeOptions {
-  double time_limit = 1.0;      // s per escape
+  double time_limit = 1.0;      // s for all the escapes of one plan
   int goal_samples = 12;        // IK / sampled goal postures offered to RRT-Connect
   unsigned seed = 1;
 };
@@ -90,10 +97,12 @@ class EscapeAdvisor : public Advisor {
   explicit EscapeAdvisor(EscapeOptions options = {}) : options_(options) {}
   std::string name() const override { return "rrtconnect-escape"; }
   Intervention advise(const StallContext& stall) override;
+  double spent_s() const { return spent_s_; }  // of the budget, so far
 
  private:
   EscapeOptions options_;
-  unsigned calls_ = 0;
+  unsigned attempts_ = 0;  // over the plan: each attempt its own seed
+  double spent_s_ = 0.0;
 };
 
 }  // namespace manikin

@@ -573,8 +573,13 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
 
 Intervention EscapeAdvisor::advise(const StallContext& stall) {
   const auto t0 = Clock::now();
-  const unsigned seed = options_.seed + calls_;
-  ++calls_;
+  // What is left of the plan's budget; the time spent here is charged to it on every return.
+  const double budget_s = std::max(options_.time_limit - spent_s_, 0.0);
+  struct Charge {
+    EscapeAdvisor* self;
+    Clock::time_point t0;
+    ~Charge() { self->spent_s_ += ms_since(t0) / 1000.0; }
+  } charge{this, t0};
 
   Intervention none;
   none.kind = Intervention::Kind::none;
@@ -591,8 +596,11 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
   const CollisionModel& world = *problem.world;
   const KinematicModel& model = world.kinematics();
   const int n = model.num_dof();
-  const double budget_s = std::max(options_.time_limit, 1e-3);
   auto remaining_s = [&] { return budget_s - ms_since(t0) / 1000.0; };
+  if (budget_s < 1e-3) {
+    none.note = "the escape's time budget (" + format_ms(1000.0 * options_.time_limit) + " for the plan) is spent";
+    return none;
+  }
 
   CollisionData cd(world);
   if (stall.posture.size() != n || !model.within_limits(stall.posture) ||
@@ -613,7 +621,7 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
   // from which plain SOO with the step in force reaches the target. Half of the samples are
   // uniform in the joint limits (of the active joints), half IK towards random points of that
   // ball.
-  auto closer_goals = [&](double deadline_s) {
+  auto closer_goals = [&](double deadline_s, unsigned seed) {
     std::vector<VecX> out;
     const double radius = 0.5 * stall.distance;
     if (radius <= 0.0) return out;
@@ -649,41 +657,61 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     return out;
   };
 
+  // Attempts until one escapes or the budget is spent: each with its own seed (from a stream
+  // of the escape's own), IK goals at the target first, then closer postures from which SOO
+  // reaches; an attempt gets half of what is left (all of it when little is left).
   std::string tried;
-  for (int phase = 0; phase < 2; ++phase) {
-    std::vector<VecX> goals;
-    std::string kind;
-    if (phase == 0) {
-      goals = sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs);
-      kind = "IK postures at the target";
-    } else {
-      if (remaining_s() < 0.25 * budget_s) break;
-      goals = closer_goals(budget_s - 0.5 * remaining_s());
-      kind = "closer postures from which SOO reaches";
+  int attempt = 0;
+  while (remaining_s() > 0.02 * options_.time_limit && !(stall.stop && (*stall.stop)())) {
+    const unsigned seed = static_cast<unsigned>(derived_seed(options_.seed, 0xe5cafe01u)) + attempts_;
+    ++attempts_;
+    ++attempt;
+    const double attempt_s = remaining_s() > 0.4 * budget_s ? 0.5 * remaining_s() : remaining_s();
+    const auto ta = Clock::now();
+    auto attempt_left = [&] { return attempt_s - ms_since(ta) / 1000.0; };
+    std::string failures;
+    for (int phase = 0; phase < 2; ++phase) {
+      std::vector<VecX> goals;
+      std::string kind;
+      if (phase == 0) {
+        goals = sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs);
+        kind = "IK postures at the target";
+      } else {
+        if (attempt_left() < 0.25 * attempt_s) break;
+        goals = closer_goals(ms_since(t0) / 1000.0 + 0.5 * attempt_left(), seed);
+        kind = "closer postures from which SOO reaches";
+      }
+      if (goals.empty()) {
+        failures += (failures.empty() ? "" : "; ") + std::string("no ") + kind;
+        continue;
+      }
+      const double left = std::max(attempt_left(), 0.05 * attempt_s);
+      const RrtRun run = run_rrtconnect(world, stall.posture, goals, dofs, 0.8 * left, /*simplify=*/true,
+                                        /*full_simplify=*/true, 0.2 * left, seed,
+                                        stall.stop ? *stall.stop : StopCondition{});
+      if (!run.exact || run.path.size() < 2) {
+        failures += (failures.empty() ? "" : "; ") + std::string("RRT-Connect to ") + std::to_string(goals.size()) +
+                    " " + kind + " failed (" + run.status.asString() + ")";
+        continue;
+      }
+      Intervention iv;
+      iv.kind = Intervention::Kind::follow_postures;
+      iv.postures.assign(run.path.begin() + 1, run.path.end());
+      iv.source = name();
+      iv.note = "RRT-Connect escape, " + std::to_string(iv.postures.size()) + " waypoints, " +
+                format_ms(ms_since(t0)) + ", attempt " + std::to_string(attempt) + " (goals: " +
+                std::to_string(goals.size()) + " " + kind + "; solve " + format_ms(run.solve_ms) + ", simplify " +
+                format_ms(run.simplify_ms) + ")";
+      return iv;
     }
-    if (goals.empty()) {
-      tried += (tried.empty() ? "" : "; ") + std::string("no ") + kind;
-      continue;
-    }
-    const double left = std::max(remaining_s(), 0.1 * budget_s);
-    const RrtRun run = run_rrtconnect(world, stall.posture, goals, dofs, 0.8 * left, /*simplify=*/true,
-                                      /*full_simplify=*/false, 0.2 * left, seed,
-                                      stall.stop ? *stall.stop : StopCondition{});
-    if (!run.exact || run.path.size() < 2) {
-      tried += (tried.empty() ? "" : "; ") + std::string("RRT-Connect to ") +
-               std::to_string(goals.size()) + " " + kind + " failed (" + run.status.asString() + ")";
-      continue;
-    }
-    Intervention iv;
-    iv.kind = Intervention::Kind::follow_postures;
-    iv.postures.assign(run.path.begin() + 1, run.path.end());
-    iv.source = name();
-    iv.note = "RRT-Connect escape, " + std::to_string(iv.postures.size()) + " waypoints, " +
-              format_ms(ms_since(t0)) + " (goals: " + std::to_string(goals.size()) + " " + kind +
-              "; solve " + format_ms(run.solve_ms) + ", simplify " + format_ms(run.simplify_ms) + ")";
-    return iv;
+    if (tried.empty()) tried = failures;
+    // No goal postures at all does not change with more time: say so and stop.
+    if (failures.find("RRT-Connect") == std::string::npos && attempt >= 2) break;
   }
-  none.note = "no escape found in " + format_ms(ms_since(t0)) + ": " + tried;
+  if (attempt > 1) tried += " (" + std::to_string(attempt) + " attempts)";
+  none.note = "no escape found in " + format_ms(ms_since(t0)) + " (" +
+              format_ms(1000.0 * (options_.time_limit - spent_s_ - ms_since(t0) / 1000.0)) + " of the plan's budget left): " +
+              (tried.empty() ? std::string("no time for an attempt") : tried);
   return none;
 }
 
