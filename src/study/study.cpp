@@ -58,7 +58,9 @@ PlanProblem make_problem(const Scenario& scenario, const CollisionModel& world, 
   problem.world = &world;
   problem.start = start.size() ? start : scenario.start;
   problem.goal = t.goal;
-  problem.comfort = scenario_comfort(scenario);
+  // The comfort objective plans with the robot's comfort (SOO's ranking, the goal postures of
+  // the escape and of RRT-Connect); the paper's distance rule plans without it.
+  if (scenario.soo.objective == SooObjective::comfort) problem.comfort = scenario_comfort(scenario);
   return problem;
 }
 
@@ -134,6 +136,10 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       opt.active_dofs = t.active_dofs;
       OffsetAdvisor advisor(chain, joined.stall_count);
       r = plan_soo(problem, opt, chain.empty() ? nullptr : &advisor, options.stop);
+    }
+    if (problem.comfort.empty() && !r.path.empty()) {
+      // Planned without comfort: its discomfort is still reported, on the same scale.
+      r.final_discomfort = discomfort(world.kinematics(), scenario_comfort(scenario), r.path.back());
     }
     out.status = r.status;
     out.iterations = r.iterations;
