@@ -714,7 +714,9 @@ TEST(PhysicsMjcf, KitchenExportAndReplay) {
     EXPECT_EQ(c.other_geom, "mug") << c.robot_geom << " / " << c.other_geom;
     mug_touched = mug_touched || c.other_geom == "mug";
   }
-  if (!mug_touched) EXPECT_LT(r.max_joint_error, 1e-3);
+  if (!mug_touched) {
+    EXPECT_LT(r.max_joint_error, 1e-3);
+  }
   MjcfOptions hull;
   hull.mesh_collision = MjcfOptions::MeshCollision::convex_hull;
   const PhysicsModel filled(s.robot, s.scene, hull);

@@ -110,6 +110,18 @@ class CollisionData {
 // full test gives. A posture found free becomes the reference; one found in contact leaves it.
 bool in_collision(const CollisionModel& model, CollisionData& data, const VecX& q);
 
+// What collides at posture q, every pair: a body part (link name) and an obstacle (its name),
+// or two body parts (self = true, with self-collision on). For error messages; the planners
+// use in_collision.
+struct CollidingPair {
+  std::string part;
+  std::string other;
+  bool self = false;
+};
+std::vector<CollidingPair> colliding_parts(const CollisionModel& model, CollisionData& data, const VecX& q);
+// "r_forearm with obstacle 'desk', r_hand with torso"
+std::string describe_collisions(const std::vector<CollidingPair>& pairs);
+
 // Smallest distance between the robot at q and the scene (and itself, if asked), in m;
 // 0 when in contact.
 double min_distance(const CollisionModel& model, CollisionData& data, const VecX& q);

@@ -587,6 +587,41 @@ bool in_collision(const CollisionModel& model, CollisionData& data, const VecX& 
   return frames_collide(model, data, q);
 }
 
+std::vector<CollidingPair> colliding_parts(const CollisionModel& model, CollisionData& data, const VecX& q) {
+  std::vector<CollidingPair> out;
+  forward_kinematics(model.kinematics(), data.kin, q);
+  place_links(model, data);
+  const auto& M = model.impl();
+  const auto& S = model.scene_geometry()->impl();
+  auto& D = data.impl();
+  D.ref_model = 0;  // the answer below is a listing, not a reference posture for later checks
+  const std::vector<LinkShape>& links = model.robot().links;
+  const std::vector<Obstacle>& obstacles = model.scene().obstacles;
+  const int nl = static_cast<int>(D.links.size());
+  auto link_name = [&](int i) {
+    return i < static_cast<int>(links.size()) && !links[i].name.empty() ? links[i].name : "link " + std::to_string(i);
+  };
+  for (int i = 0; i < nl; ++i)
+    for (size_t o = 0; o < S.objects.size(); ++o)
+      if (link_obstacle_collides(model, data, i, o))
+        out.push_back({link_name(i), o < obstacles.size() && !obstacles[o].name.empty() ? obstacles[o].name
+                                                                                        : "obstacle " + std::to_string(o),
+                       false});
+  if (model.options().self_collision)
+    for (const auto& [a, b] : M.self_pairs)
+      if (links_collide(model, data, a, b)) out.push_back({link_name(a), link_name(b), true});
+  return out;
+}
+
+std::string describe_collisions(const std::vector<CollidingPair>& pairs) {
+  std::string s;
+  for (const CollidingPair& p : pairs) {
+    if (!s.empty()) s += ", ";
+    s += p.part + (p.self ? " with " : " with obstacle '") + p.other + (p.self ? "" : "'");
+  }
+  return s;
+}
+
 double min_distance(const CollisionModel& model, CollisionData& data, const VecX& q) {
   forward_kinematics(model.kinematics(), data.kin, q);
   return frames_clearance(model, data, true);

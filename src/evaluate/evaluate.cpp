@@ -190,9 +190,10 @@ void describe_member(const Scenario& s, const std::string& label, MemberReport& 
   r.joints = model.dof_names();
 }
 
-bool start_collides(const Scenario& s, const CollisionModel& world) {
+// What the start posture collides with for this member ("" when it is free).
+std::string start_collisions(const Scenario& s, const CollisionModel& world) {
   CollisionData d(world);
-  return in_collision(world, d, s.start);
+  return in_collision(world, d, s.start) ? describe_collisions(colliding_parts(world, d, s.start)) : std::string();
 }
 
 // The plan of the task sequence (the scenario's planner) and its picture.
@@ -505,8 +506,8 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
   describe_member(s, label, r);
   const std::unique_ptr<CollisionModel> world_ptr = make_world(s, scene);
   const CollisionModel& world = *world_ptr;
-  if (start_collides(s, world)) {
-    r.warnings.push_back("the start posture collides for this member: nothing planned");
+  if (const std::string what = start_collisions(s, world); !what.empty()) {
+    r.warnings.push_back("the start posture collides for this member (" + what + "): nothing planned");
     return r;
   }
   plan_and_picture(s, label, world, r);

@@ -1315,8 +1315,8 @@ void check_scenario_world(const Scenario& scenario, const CollisionModel& world)
   CollisionData data(world);
   if (in_collision(world, data, scenario.start))
     throw InputError(scenario.file, scenario.start_location.line, scenario.start_location.column,
-                     "the start posture collides with the scene" +
-                         std::string(world.options().self_collision ? " or with the robot itself" : ""));
+                     "the start posture collides" + (scenario.manikin ? " for " + scenario.manikin->member : std::string()) +
+                         ": " + describe_collisions(colliding_parts(world, data, scenario.start)));
 }
 
 }  // namespace manikin
