@@ -60,6 +60,18 @@ struct EvaluationSpec {
   double min_duration = 0.8;             // s, the shortest motion
 };
 
+// A start written as an intent instead of joint values: the hands resting at points of the
+// scene (world frame, m), on top of the named posture and joints given beside them. Solved
+// for each member (fit_start, study.hpp): the arm's seven joints by inverse kinematics, the
+// least uncomfortable collision-free solution.
+struct HandRest {
+  std::string side;              // "right" | "left"
+  Vec3 point = Vec3::Zero();
+};
+struct StartIntent {
+  std::vector<HandRest> hands;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -68,6 +80,7 @@ struct Scenario {
   Robot robot;
   Scene scene;
   VecX start;                    // rad / m
+  std::optional<StartIntent> start_intent;  // the start as an intent (refitted for each member)
   Vec3 target = Vec3::Zero();    // m: the first reach (or look) task's target
   double tolerance = 0.005;      // m: the first reach task's tolerance
   std::vector<Task> tasks;       // at least one

@@ -16,6 +16,15 @@
 namespace manikin {
 
 
+// Solves the scenario's start intent (Scenario::start_intent) for its robot, in place: each
+// hand's arm (shoulder to wrist, seven joints) by inverse kinematics to its resting point from
+// the start's values and from further seeds, keeping the collision-free solution of least
+// discomfort (the other joints keep the start's values). Nothing happens without an intent.
+// Throws InputError (located at the start) when a hand cannot reach its point, or when every
+// solution collides, naming the body parts and the obstacles. `scene`: the scenario's shared
+// geometry (built here when null).
+void fit_start(Scenario& scenario, std::shared_ptr<const SceneGeometry> scene = nullptr);
+
 // The joint comfort of the scenario's robot: the manikin's (manikin_comfort, seated or
 // standing), or for another robot its neutral posture with weight 1 on every joint.
 ComfortModel scenario_comfort(const Scenario& scenario);

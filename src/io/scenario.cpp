@@ -830,6 +830,7 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
   std::vector<std::string> joints;
   for (int k = 0; k < model.num_dof(); ++k) joints.push_back(model.joint(model.frame_of_dof(k)).name);
   for (const Map::Entry& e : m.entries()) {
+    if (e.key == "hands") continue;  // an intent, read by read_start_intent
     if (e.key == "posture") {
       if (!manikin) ctx.fail(e.key_node, "'start.posture' names a posture of the manikin; this robot has none");
       const VecX base = manikin_posture(model, ctx.choice(e.value, "start posture", kManikinPostures));
@@ -842,6 +843,7 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
     if (it == joints.end()) {
       std::vector<std::string> known = joints;
       known.push_back("posture");
+      known.push_back("hands");
       ctx.fail(e.key_node, "unknown joint '" + shorten(e.key) + "' in 'start'" + suggestion(e.key, known));
     }
     const int k = static_cast<int>(it - joints.begin());
@@ -855,6 +857,20 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
     q[k] = std::clamp(v, lo, hi);
   }
   return q;
+}
+
+// start: {..., hands: {right: [x, y, z], left: [x, y, z]}}: where the hands rest (manikin).
+std::optional<StartIntent> read_start_intent(const Context& ctx, const YAML::Node& n, const Scenario& s) {
+  if (!n.IsMap() || !n["hands"]) return std::nullopt;
+  const YAML::Node h = n["hands"];
+  if (s.robot.name != "manikin") ctx.fail(h, "'start.hands' places the manikin's hands; this robot has none");
+  Map m(ctx, h, "start.hands", "a map {right: [x, y, z], left: [x, y, z]}");
+  m.allow({"right", "left"});
+  StartIntent intent;
+  for (const char* side : {"right", "left"})
+    if (auto v = m.find(side)) intent.hands.push_back({side, ctx.point(*v, std::string("start.hands.") + side)});
+  if (intent.hands.empty()) ctx.fail(h, "'start.hands' needs 'right' or 'left' (a point where the hand rests)");
+  return intent;
 }
 
 struct NamedTarget {
@@ -1175,6 +1191,7 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
   };
   if (auto v = top.find("start")) {
     s.start = read_start(ctx, *v, s);
+    s.start_intent = read_start_intent(ctx, *v, s);
     s.start_location = locate(*v);
   } else {
     s.start = s.robot.neutral;
@@ -1226,6 +1243,9 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
       s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model));
   }
   if (auto ev = top.find("evaluation"); ev && !ev->IsNull()) read_evaluation(ctx, *ev, s);
+  // The start as an intent: solved for this member in this scene (a located error if it
+  // cannot be).
+  fit_start(s);
   return s;
 }
 

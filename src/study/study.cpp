@@ -11,6 +11,10 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
 #include <atomic>
 #include <thread>
 #include <stdexcept>
@@ -42,7 +46,73 @@ Scenario scenario_for_member(const Scenario& scenario, const std::string& member
   // of the tasks stays valid (the tree is the same).
   for (int k = 0; k < s.start.size(); ++k)
     s.start[k] = std::clamp(s.start[k], s.robot.model.lower_limits()[k], s.robot.model.upper_limits()[k]);
+  fit_start(s);
   return s;
+}
+
+void fit_start(Scenario& s, std::shared_ptr<const SceneGeometry> scene) {
+  if (!s.start_intent || s.start_intent->hands.empty()) return;
+  const KinematicModel& km = s.robot.model;
+  if (!s.manikin) throw InputError(s.file, s.start_location.line, s.start_location.column, "'start.hands' is for the manikin");
+  const std::string who = s.manikin->member;
+  const std::unique_ptr<CollisionModel> world = make_world(s, std::move(scene));
+  CollisionData cd(*world);
+  KinematicData kin(km);
+  const ComfortModel comfort = scenario_comfort(s);
+  VecX q = s.start;
+  auto fail = [&](const std::string& what) {
+    throw InputError(s.file, s.start_location.line, s.start_location.column, what);
+  };
+  for (const HandRest& h : s.start_intent->hands) {
+    const std::string p = h.side == "left" ? "l_" : "r_";
+    const int frame = km.frame_index(p + "hand");
+    std::vector<int> arm;
+    for (const char* j : {"shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
+                          "forearm_pronation", "wrist_flexion", "wrist_deviation"})
+      arm.push_back(km.dof_index(p + j));
+    IkOptions ik;
+    ik.tolerance = 0.002;
+    ik.max_iterations = 300;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    double best = std::numeric_limits<double>::infinity(), closest = std::numeric_limits<double>::infinity();
+    VecX chosen;
+    std::vector<CollidingPair> last_collision;
+    // Seeds: the start's own arm, then 40 random arms; each solution checked with the hands
+    // placed so far (a later hand may still meet an earlier one: checked at the end).
+    for (int a = 0; a < 41; ++a) {
+      VecX seed = q;
+      if (a > 0)
+        for (int d : arm) seed[d] = km.lower_limits()[d] + unit(rng) * (km.upper_limits()[d] - km.lower_limits()[d]);
+      const IkResult r = solve_ik(km, kin, frame, h.point, seed, ik, nullptr, &arm);
+      closest = std::min(closest, r.error);
+      if (!r.converged) continue;
+      if (in_collision(*world, cd, r.q)) {
+        last_collision = colliding_parts(*world, cd, r.q);
+        continue;
+      }
+      const double d = discomfort(km, comfort, r.q);
+      if (d < best) {
+        best = d;
+        chosen = r.q;
+      }
+    }
+    // The point in the file's length unit, as the user wrote it.
+    const double f = s.length_unit == "mm" ? 1000.0 : s.length_unit == "cm" ? 100.0 : 1.0;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "[%g, %g, %g] %s", h.point.x() * f, h.point.y() * f, h.point.z() * f,
+                  s.length_unit.c_str());
+    const std::string point = buf;
+    if (chosen.size() == 0 && !(closest <= ik.tolerance))
+      fail("the " + h.side + " hand of " + who + " cannot rest at " + point + " (it comes within " +
+           std::to_string(static_cast<int>(std::lround(1000.0 * closest))) + " mm)");
+    if (chosen.size() == 0)
+      fail("the " + h.side + " hand of " + who + " reaches " + point + " only in postures that collide: " +
+           describe_collisions(last_collision));
+    q = chosen;
+  }
+  if (in_collision(*world, cd, q)) fail("the start of " + who + " collides: " + describe_collisions(colliding_parts(*world, cd, q)));
+  s.start = q;
 }
 
 size_t first_reach_task(const Scenario& scenario) {
