@@ -258,3 +258,27 @@ obstacles:
     EXPECT_NE(m.find("with obstacle 'desk'"), std::string::npos) << m;
   }
 }
+
+TEST(Balance, AStandingMemberKeepsTheCentreOfMassOverTheFeet) {
+  Robot m = make_manikin(member_from_description("male P50"));
+  place_manikin(m, Vec3::Zero(), 0.0, false);
+  const KinematicModel& km = m.model;
+  const VecX standing = manikin_posture(km, "standing");
+  const Balance upright = manikin_balance(m, standing);
+  EXPECT_TRUE(upright.over_feet());
+  EXPECT_GT(upright.margin, 0.02);
+  // de Leva's centre of mass of a standing man: about 55-57 % of stature above the floor.
+  const double stature = member_from_description("male P50").stature;
+  EXPECT_NEAR(upright.com.z() / stature, 0.56, 0.03);
+  // Bent far forward with the arms out: the centre of mass leaves the feet.
+  VecX bent = standing;
+  bent[km.dof_index("lumbar_flexion")] = 80 * deg;
+  bent[km.dof_index("r_shoulder_flexion")] = 90 * deg;
+  bent[km.dof_index("l_shoulder_flexion")] = 90 * deg;
+  const Balance leaning = manikin_balance(m, bent);
+  EXPECT_GT(leaning.com.x(), upright.com.x() + 0.08);
+  EXPECT_LT(leaning.margin, upright.margin);
+  // The shipped mouse task: she ends with her weight over her feet.
+  const ExampleRun r("examples/office/mouse-female-p5.yaml", SooObjective::comfort);
+  EXPECT_TRUE(manikin_balance(r.s.robot, r.r.path.back()).over_feet());
+}

@@ -105,6 +105,18 @@ inline const std::vector<std::string> kManikinPostures = {"standing", "sitting"}
 // angles and weights are this project's choice (Marler et al. give the form, not these values).
 ComfortModel manikin_comfort(const KinematicModel& model, bool sitting);
 
+// Balance of the manikin at posture q: the whole-body centre of mass (robot.inertia, de Leva's
+// segments; world frame) and how far its ground projection lies inside the support of the
+// feet (the convex hull of the two foot capsules on the floor plane, their radius included):
+// margin > 0 inside, < 0 outside (m). For a seated member the seat carries the body and the
+// margin says nothing; callers report it for standing members.
+struct Balance {
+  Vec3 com = Vec3::Zero();
+  double margin = 0.0;
+  bool over_feet() const { return margin >= 0.0; }
+};
+Balance manikin_balance(const Robot& robot, const VecX& q);
+
 // Places a manikin in the scene: the pelvis above `floor_point` (its z is the floor's height
 // under the feet), the body turned by `facing` (rad) about the vertical (0: looking along
 // +x). Standing, the pelvis is at hip height above the floor. Sitting, the bottom of the

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace manikin {
 
@@ -387,6 +389,66 @@ VecX manikin_posture(const KinematicModel& model, const std::string& name) {
     }
   }
   return q;
+}
+
+Balance manikin_balance(const Robot& robot, const VecX& q) {
+  const KinematicModel& km = robot.model;
+  KinematicData kin(km);
+  forward_kinematics(km, kin, q);
+  Balance b;
+  double mass = 0.0;
+  for (const LinkInertia& li : robot.inertia) {
+    const Frame& f = kin.frames[static_cast<size_t>(li.frame)];
+    b.com += li.mass * f.apply(li.com);
+    mass += li.mass;
+  }
+  if (mass > 0.0) b.com /= mass;
+  // The feet's support: the hull of the foot capsules' end points on the floor plane, grown
+  // by their radius (written by hand: a convex hull of four points and a distance to it are a
+  // few lines, no library here does 2-D hulls).
+  std::vector<Eigen::Vector2d> pts;
+  double radius = 0.0;
+  for (const LinkShape& l : robot.links)
+    if (l.name == "r_foot" || l.name == "l_foot") {
+      const Frame& f = kin.frames[static_cast<size_t>(l.frame)];
+      for (const Vec3& p : {l.a, l.b}) pts.push_back(f.apply(p).head<2>());
+      radius = l.radius;
+    }
+  if (pts.size() < 3) {
+    b.margin = -std::numeric_limits<double>::infinity();
+    return b;
+  }
+  std::sort(pts.begin(), pts.end(), [](const auto& u, const auto& v) { return u.x() < v.x() || (u.x() == v.x() && u.y() < v.y()); });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& c) {
+    return (a.x() - o.x()) * (c.y() - o.y()) - (a.y() - o.y()) * (c.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull;  // counter-clockwise (Andrew's monotone chain)
+  for (int pass = 0; pass < 2; ++pass) {
+    const size_t start = hull.size();
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector2d& p = pass == 0 ? pts[i] : pts[pts.size() - 1 - i];
+      while (hull.size() >= start + 2 && cross(hull[hull.size() - 2], hull.back(), p) <= 0.0) hull.pop_back();
+      hull.push_back(p);
+    }
+    hull.pop_back();
+  }
+  const Eigen::Vector2d c = b.com.head<2>();
+  double inside = std::numeric_limits<double>::infinity(), outside = std::numeric_limits<double>::infinity();
+  bool in = true;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& e = hull[(i + 1) % hull.size()];
+    const Eigen::Vector2d d = e - a;
+    const double len = d.norm();
+    if (len <= 0.0) continue;
+    const double side = (d.x() * (c.y() - a.y()) - d.y() * (c.x() - a.x())) / len;  // > 0: left of the edge (inside)
+    if (side < 0.0) in = false;
+    inside = std::min(inside, side);
+    const double t = std::clamp((c - a).dot(d) / (len * len), 0.0, 1.0);
+    outside = std::min(outside, (a + t * d - c).norm());
+  }
+  b.margin = (in ? inside : -outside) + radius;
+  return b;
 }
 
 ComfortModel manikin_comfort(const KinematicModel& model, bool sitting) {

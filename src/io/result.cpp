@@ -1,5 +1,6 @@
 // Results as files: result.json and trajectory.csv (SI units), written atomically.
 #include "manikin/result.hpp"
+#include "manikin/manikin.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -81,6 +82,13 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
       for (int d : joints_near_limit(scenario.robot.model, result.path.back()))
         near.push_back(scenario.robot.model.dof_names()[static_cast<size_t>(d)]);
     j["joints_near_limit"] = near;
+  }
+  if (scenario.manikin && scenario.stance == "standing" && !result.path.empty()) {
+    // A standing member's centre of mass over the feet, at the start and at the end.
+    const Balance start = manikin_balance(scenario.robot, result.path.front());
+    const Balance end = manikin_balance(scenario.robot, result.path.back());
+    j["balance"] = {{"com_start", to_json(start.com)}, {"com_end", to_json(end.com)},
+                    {"margin_start", start.margin}, {"margin_end", end.margin}, {"over_feet", end.over_feet()}};
   }
   nlohmann::json stalls = nlohmann::json::array();
   for (const StallRecord& s : result.stalls) {

@@ -495,7 +495,13 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
     }
     IkResult r = solve_ik(model, kin, frame, problem.goal.target, q0, ik, rotation, &dofs);
     if (!r.converged || !model.within_limits(r.q)) continue;
-    if (comfort) r.q = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation);
+    if (comfort) {
+      // The solution moved toward comfort; when that lands on a goal already found (refining
+      // draws solutions together), the solution as IK found it, so that the goals stay as
+      // varied as without comfort (RRT-Connect needs goals in different places).
+      const VecX refined = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation);
+      if (!near_any(out, refined, kDuplicateTolerance) && !in_collision(world, cd, refined)) r.q = refined;
+    }
     if (problem.goal.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)
       continue;
     // solve_ik clamps every joint into its limits first: a start outside them would move one.

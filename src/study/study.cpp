@@ -11,6 +11,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -206,6 +207,18 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       opt.active_dofs = t.active_dofs;
       OffsetAdvisor advisor(chain, joined.stall_count);
       r = plan_soo(problem, opt, chain.empty() ? nullptr : &advisor, options.stop);
+      // soo-auto: a path through an escape is shortcut as RRT-Connect's is simplified (the
+      // walk into the trap and back out is not a motion anyone makes); the stall records keep
+      // their iterations, the path its first and last postures.
+      const bool escaped = std::any_of(r.stalls.begin(), r.stalls.end(), [](const StallRecord& rec) {
+        return rec.applied && rec.source == "rrtconnect-escape";
+      });
+      if (escaped && r.path.size() > 2) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r.path = shortcut_path(world, r.path);
+        finish_result(problem, r);
+        r.elapsed_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      }
     }
     if (problem.comfort.empty() && !r.path.empty()) {
       // Planned without comfort: its discomfort is still reported, on the same scale.
