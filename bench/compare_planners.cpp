@@ -345,6 +345,9 @@ std::string today() {
 std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
   std::ostringstream o;
   o << "# Planner comparison\n\n";
+  o << "The shipped examples below. The hard scenes nobody tuned the planner for (bench/scenes/, 20 seeds "
+       "each, one time budget for soo-auto and RRT-Connect) are in [hard-scenes.md](hard-scenes.md); the targets "
+       "of issue 9 against them are discussed in [performance.md](performance.md#hard-scenes-issue-9).\n\n";
   o << "Written by `build/bin/compare_planners --runs " << runs << "` on " << today() << "; "
     << cpu_model() << ", " << "compiler " << __VERSION__
 #if defined(__OPTIMIZE__) && defined(NDEBUG)

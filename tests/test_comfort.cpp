@@ -79,9 +79,10 @@ TEST(ComfortObjective, ExamplesEndMoreComfortablyThanThePapersRule) {
       "examples/office/screen-female-p5-torso.yaml",   "examples/office/screen-female-p95-arm.yaml",
       "examples/office/sequence-female-p50-sitting.yaml", "examples/maintenance/housing-male-p50-guide.yaml",
       "examples/maintenance/housing-male-p50-auto.yaml", "examples/kitchen/mug-high-shelf-male-p95.yaml"};
-  int lower = 0;
+  int lower = 0, checked = 0;
   for (const std::string& f : files) {
     if (f.find("kitchen") != std::string::npos && !have_shared_data()) continue;
+    ++checked;
     const ExampleRun comfort(f, SooObjective::comfort), distance(f, SooObjective::distance);
     ASSERT_EQ(comfort.r.status, PlanStatus::reached) << f;
     ASSERT_EQ(distance.r.status, PlanStatus::reached) << f;
@@ -92,7 +93,7 @@ TEST(ComfortObjective, ExamplesEndMoreComfortablyThanThePapersRule) {
     // The trunk does not twist (the side bend is looked at below).
     EXPECT_LT(std::abs(comfort.dof("lumbar_rotation")), 10 * deg) << f;
   }
-  EXPECT_GE(lower, 5);
+  EXPECT_EQ(lower, checked);  // strictly lower on every one
 }
 
 TEST(ComfortObjective, TheP5WomanTakesTheMouseLeaningLessThanWithThePapersRule) {
