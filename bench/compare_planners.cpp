@@ -342,6 +342,17 @@ std::string today() {
   return buf;
 }
 
+// "; every planner moves 10 of the 28 joints (a, b, ...), the others hold the start posture",
+// or nothing when every joint moves.
+std::string active_sentence(const SceneReport& s) {
+  if (s.active.empty()) return "";
+  std::ostringstream o;
+  o << "; every planner moves " << s.active.size() << " of the " << s.dof << " joints (";
+  for (size_t i = 0; i < s.active.size(); ++i) o << (i ? ", " : "") << s.active[i];
+  o << "), the others hold the start posture";
+  return o.str();
+}
+
 std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
   std::ostringstream o;
   o << "# Planner comparison\n\n";
@@ -383,11 +394,7 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
     }
     o << s.name << ": robot " << s.robot << " (" << s.dof << " DOF), SOO step " << num(s.step, 4)
       << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm";
-    if (!s.active.empty()) {
-      o << "; every planner moves " << s.active.size() << " of the " << s.dof << " joints (";
-      for (size_t i = 0; i < s.active.size(); ++i) o << (i ? ", " : "") << s.active[i];
-      o << "), the others hold the start posture";
-    }
+    o << active_sentence(s);
     o << ".\n\n";
     o << "| planner | success | median ms | max ms | median CPU ms | re-check ms | joint path (rad) "
          "| EE path (cm) | median stalls | re-check failures |\n";
@@ -567,11 +574,7 @@ std::string markdown_hard(const std::vector<SceneReport>& scenes, int runs, cons
     o << s.name << ": " << about << (about.empty() ? "" : " ") << "Robot " << s.robot << " (" << s.dof << " DOF), SOO step "
       << num(s.step, 4) << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm, budget "
       << num(s.budget, 2) << " s";
-    if (!s.active.empty()) {
-      o << "; every planner moves " << s.active.size() << " of the " << s.dof << " joints (";
-      for (size_t i = 0; i < s.active.size(); ++i) o << (i ? ", " : "") << s.active[i];
-      o << "), the others hold the start posture";
-    }
+    o << active_sentence(s);
     o << ".\n\n";
     o << "| planner | success | median ms | p90 ms | median CPU ms | hand path (cm) | joint path (rad) "
          "| discomfort | RULA | joints near limit | median stalls | re-check failures |\n";
