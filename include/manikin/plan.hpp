@@ -89,6 +89,8 @@ struct StallContext {
   double distance = 0.0;       // end effector to target, m
   double step = 0.0;           // the step in force
   int repeat_of = -1;          // iteration at which the repeated posture first appeared
+  // The path so far, start first, `posture` last (the planner's own; valid during advise()).
+  const std::vector<VecX>* path = nullptr;
 };
 
 // Anything that can help on a stall: a script, an automatic rule, an escape planner, a person

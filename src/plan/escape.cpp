@@ -676,6 +676,40 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     const auto ta = Clock::now();
     auto attempt_left = [&] { return attempt_s - ms_since(ta) / 1000.0; };
     std::string failures;
+    // Every second attempt starts where RRT-Connect on its own would, at the plan's start:
+    // the walk back there is the planner's own path (each step of it known free), so soo-auto
+    // can solve whatever RRT-Connect solves from the start, with the budget it has left; the
+    // walk there and back is shortcut at the end.
+    const bool from_start = attempt % 2 == 0 && stall.path && stall.path->size() > 1 &&
+                            stall.path->front().size() == n && stall.path->back() == stall.posture;
+    if (from_start) {
+      const std::vector<VecX> goals = sample_goal_postures(problem, options_.goal_samples, seed, 400, soo.active_dofs);
+      if (goals.empty()) {
+        failures = "no IK postures at the target from the start";
+      } else {
+        const double left = std::max(attempt_left(), 0.05 * attempt_s);
+        const RrtRun run = run_rrtconnect(world, stall.path->front(), goals, dofs, 0.8 * left, /*simplify=*/true,
+                                          /*full_simplify=*/true, 0.2 * left, seed,
+                                          stall.stop ? *stall.stop : StopCondition{});
+        if (run.exact && run.path.size() >= 2) {
+          Intervention iv;
+          iv.kind = Intervention::Kind::follow_postures;
+          iv.postures.assign(stall.path->rbegin() + 1, stall.path->rend());  // back to the start
+          iv.postures.insert(iv.postures.end(), run.path.begin() + 1, run.path.end());
+          iv.source = name();
+          iv.note = "RRT-Connect escape from the start (back along the path, then " +
+                    std::to_string(run.path.size() - 1) + " waypoints), " + format_ms(ms_since(t0)) + ", attempt " +
+                    std::to_string(attempt) + " (goals: " + std::to_string(goals.size()) +
+                    " IK postures at the target; solve " + format_ms(run.solve_ms) + ", simplify " +
+                    format_ms(run.simplify_ms) + ")";
+          return iv;
+        }
+        failures = "RRT-Connect from the start to " + std::to_string(goals.size()) + " IK postures failed (" +
+                   run.status.asString() + ")";
+      }
+      if (tried.empty()) tried = failures;
+      continue;
+    }
     for (int phase = 0; phase < 2; ++phase) {
       std::vector<VecX> goals;
       std::string kind;

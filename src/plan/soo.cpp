@@ -296,6 +296,7 @@ struct SooPlanner::Impl {
     ctx.distance = distance(q);
     ctx.step = step;
     ctx.repeat_of = repeat_of;
+    ctx.path = &result.path;
     return ctx;
   }
 
