@@ -672,7 +672,12 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     const unsigned seed = static_cast<unsigned>(derived_seed(options_.seed, 0xe5cafe01u)) + attempts_;
     ++attempts_;
     ++attempt;
-    const double attempt_s = remaining_s() > 0.4 * budget_s ? 0.5 * remaining_s() : remaining_s();
+    // The first attempt (from the trap, usually the shorter way) gets a third of what is left;
+    // the second (from the start, RRT-Connect's own problem) all the rest; later ones (a
+    // later stall's) half of what is left, or all of it when little is left.
+    const double attempt_s = attempt == 1   ? remaining_s() / 3.0
+                             : attempt == 2 ? remaining_s()
+                             : remaining_s() > 0.4 * budget_s ? 0.5 * remaining_s() : remaining_s();
     const auto ta = Clock::now();
     auto attempt_left = [&] { return attempt_s - ms_since(ta) / 1000.0; };
     std::string failures;
