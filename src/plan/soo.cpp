@@ -447,7 +447,7 @@ struct SooPlanner::Impl {
         const Frame& f = frame(cand);
         double cost = subgoals.empty() ? goal_error(problem.goal, f).cost : (f.p - subgoals.back()).norm();
         if (comfort) {
-          // Downhill: rank key in [0, inf) offset below every uphill key (which are shifted up).
+          // Downhill: distance plus the comfort cost; every uphill key is shifted above them all.
           cost = cost < here ? cost + comfort_cost(off, cost) : kUphill + cost;
         }
         order[valid++] = {cost, c};
