@@ -166,8 +166,7 @@ double joint_path_length(const std::vector<VecX>& path) {
 void score_final_posture(const Scenario& scenario, const VecX& q, Run& r) {
   const KinematicModel& model = scenario.robot.model;
   const bool sitting = scenario.stance == "sitting";
-  const ComfortModel comfort = scenario.manikin ? manikin_comfort(model, sitting)
-                                                : uniform_comfort(model, scenario.robot.neutral);
+  const ComfortModel comfort = scenario_comfort(scenario);
   std::vector<int> moved = scenario.soo.active_dofs;
   if (moved.empty())
     for (int d = 0; d < model.num_dof(); ++d) moved.push_back(d);
@@ -342,6 +341,29 @@ std::string today() {
   return buf;
 }
 
+// A planner table's header: planner, success, then `columns`.
+void table_head(std::ostream& o, const std::vector<std::string>& columns) {
+  o << "| planner | success |";
+  for (const std::string& c : columns) o << " " << c << " |";
+  o << "\n|---|---|";
+  for (size_t i = 0; i < columns.size(); ++i) o << "---|";
+  o << "\n";
+}
+
+// The start of a planner's row (its name and successes); false after writing a whole row of
+// dashes for a planner that did not run.
+bool row_start(std::ostream& o, const PlannerRow& r, size_t columns) {
+  if (!r.not_run.empty()) {
+    o << "| " << r.planner << " | not run |";
+    for (size_t i = 0; i < columns; ++i) o << " - |";
+    o << "\n";
+    return false;
+  }
+  o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
+  if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
+  return true;
+}
+
 // "; every planner moves 10 of the 28 joints (a, b, ...), the others hold the start posture",
 // or nothing when every joint moves.
 std::string active_sentence(const SceneReport& s) {
@@ -396,16 +418,11 @@ std::string markdown(const std::vector<SceneReport>& scenes, int runs) {
       << " rad, resolution " << num(1000.0 * s.resolution, 2) << " mm";
     o << active_sentence(s);
     o << ".\n\n";
-    o << "| planner | success | median ms | max ms | median CPU ms | re-check ms | joint path (rad) "
-         "| EE path (cm) | median stalls | re-check failures |\n";
-    o << "|---|---|---|---|---|---|---|---|---|---|\n";
+    const std::vector<std::string> columns = {"median ms", "max ms", "median CPU ms", "re-check ms", "joint path (rad)",
+                                              "EE path (cm)", "median stalls", "re-check failures"};
+    table_head(o, columns);
     for (const PlannerRow& r : s.rows) {
-      if (!r.not_run.empty()) {
-        o << "| " << r.planner << " | not run | - | - | - | - | - | - | - | - |\n";
-        continue;
-      }
-      o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
-      if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
+      if (!row_start(o, r, columns.size())) continue;
       o << " | " << ms(r.median_ms) << " | " << ms(r.max_ms) << " | " << ms(r.median_cpu_ms) << " | "
         << ms(r.median_verify_ms) << " | " << num(r.median_joint, 3) << " | " << num(r.median_ee_cm, 1) << " | " << num(r.median_stalls, 1) << " | "
         << r.recheck_failures << " |\n";
@@ -576,16 +593,12 @@ std::string markdown_hard(const std::vector<SceneReport>& scenes, int runs, cons
       << num(s.budget, 2) << " s";
     o << active_sentence(s);
     o << ".\n\n";
-    o << "| planner | success | median ms | p90 ms | median CPU ms | hand path (cm) | joint path (rad) "
-         "| discomfort | RULA | joints near limit | median stalls | re-check failures |\n";
-    o << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const std::vector<std::string> columns = {"median ms",  "p90 ms", "median CPU ms",     "hand path (cm)",
+                                              "joint path (rad)", "discomfort", "RULA", "joints near limit",
+                                              "median stalls", "re-check failures"};
+    table_head(o, columns);
     for (const PlannerRow& r : s.rows) {
-      if (!r.not_run.empty()) {
-        o << "| " << r.planner << " | not run | - | - | - | - | - | - | - | - | - | - |\n";
-        continue;
-      }
-      o << "| " << r.planner << " | " << r.successes << "/" << r.runs;
-      if (r.reached_not_free) o << " (" << r.reached_not_free << " reached with a collision)";
+      if (!row_start(o, r, columns.size())) continue;
       o << " | " << ms(r.median_ms) << " | " << ms(r.p90_ms) << " | " << ms(r.median_cpu_ms) << " | "
         << num(r.median_ee_cm, 1) << " | " << num(r.median_joint, 2) << " | " << sig(r.median_discomfort) << " | "
         << (s.manikin ? num(r.median_rula, 1) : std::string("-")) << " | " << num(r.median_near_limit, 1) << " | "

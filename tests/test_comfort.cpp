@@ -35,8 +35,8 @@ struct ExampleRun {
   // Joints the plan moved that end within 3 deg of a limit.
   std::vector<std::string> moved_near_limit() const {
     std::vector<std::string> out;
-    for (int d : joints_near_limit(s.robot.model, r.path.back()))
-      if (r.path.back()[d] != r.path.front()[d]) out.push_back(s.robot.model.dof_names()[static_cast<size_t>(d)]);
+    for (int d : moved_joints_near_limit(s.robot.model, r.path.front(), r.path.back()))
+      out.push_back(s.robot.model.dof_names()[static_cast<size_t>(d)]);
     return out;
   }
 };

@@ -95,7 +95,8 @@ struct EscapeOptions {
 class EscapeAdvisor : public Advisor {
  public:
   explicit EscapeAdvisor(EscapeOptions options = {}) : options_(options) {}
-  std::string name() const override { return "rrtconnect-escape"; }
+  static constexpr const char* kName = "rrtconnect-escape";  // StallRecord::source of its answers
+  std::string name() const override { return kName; }
   Intervention advise(const StallContext& stall) override;
   double spent_s() const { return spent_s_; }  // of the budget, so far
 

@@ -45,8 +45,10 @@ double comfort_range(const KinematicModel& model, int dof);
 
 // D(q) as above. q and the model's sizes must agree.
 double discomfort(const KinematicModel& model, const ComfortModel& comfort, const VecX& q);
-// One joint's share of D(q) (quadratic term + limit term).
+// One joint's share of D(q) (quadratic term + limit term); it depends on q[dof] alone, so the
+// second form takes that value.
 double joint_discomfort(const KinematicModel& model, const ComfortModel& comfort, const VecX& q, int dof);
+double joint_discomfort(const KinematicModel& model, const ComfortModel& comfort, int dof, double value);
 
 // Distance of joint d from its nearer limit (rad or m; +inf for an unlimited joint).
 double distance_to_limit(const KinematicModel& model, const VecX& q, int dof);
@@ -54,5 +56,8 @@ double distance_to_limit(const KinematicModel& model, const VecX& q, int dof);
 // default 3 mm), by index.
 std::vector<int> joints_near_limit(const KinematicModel& model, const VecX& q, double margin = 3.0 * pi / 180.0,
                                    double margin_m = 0.003);
+// The same among the joints whose value in q differs from `start` (the ones a motion from
+// start moved): a straight knee the plan never touched is not a posture it chose.
+std::vector<int> moved_joints_near_limit(const KinematicModel& model, const VecX& start, const VecX& q);
 
 }  // namespace manikin

@@ -97,6 +97,13 @@ Robot make_manikin(const Member& member);
 VecX manikin_posture(const KinematicModel& model, const std::string& name);
 inline const std::vector<std::string> kManikinPostures = {"standing", "sitting"};
 
+// Groups of the manikin's joints, by name: right_arm, left_arm (shoulder, elbow, forearm,
+// wrist: 7 each), torso (lumbar, 3), neck (3), right_leg, left_leg (hip 3, knee 1).
+inline const std::vector<std::string> kManikinJointGroups = {"right_arm", "left_arm", "torso",
+                                                            "neck",      "right_leg", "left_leg"};
+// The sorted dof indices of a group, or of the one joint so named; empty for another name.
+std::vector<int> manikin_joint_group(const KinematicModel& model, const std::string& name);
+
 // The manikin's joint comfort (comfort.hpp): neutral angles of a relaxed posture (trunk and
 // neck upright, the upper arm 10 deg forward and 10 deg out, the elbow bent 45 deg, wrists
 // straight; standing legs straight, seated hips and knees at 90 deg) and per-joint weights that

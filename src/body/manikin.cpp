@@ -391,6 +391,25 @@ VecX manikin_posture(const KinematicModel& model, const std::string& name) {
   return q;
 }
 
+std::vector<int> manikin_joint_group(const KinematicModel& km, const std::string& name) {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> prefixes = {
+      {"right_arm", {"r_shoulder_", "r_elbow_", "r_forearm_", "r_wrist_"}},
+      {"left_arm", {"l_shoulder_", "l_elbow_", "l_forearm_", "l_wrist_"}},
+      {"torso", {"lumbar_"}}, {"neck", {"neck_"}},
+      {"right_leg", {"r_hip_", "r_knee_"}}, {"left_leg", {"l_hip_", "l_knee_"}}};
+  std::vector<int> out;
+  for (int k = 0; k < km.num_dof(); ++k) {
+    const std::string& jn = km.joint(km.frame_of_dof(k)).name;
+    bool hit = jn == name;
+    for (const auto& g : prefixes)
+      if (g.first == name)
+        for (const std::string& prefix : g.second)
+          if (jn.rfind(prefix, 0) == 0) hit = true;
+    if (hit) out.push_back(k);
+  }
+  return out;
+}
+
 Balance manikin_balance(const Robot& robot, const VecX& q) {
   const KinematicModel& km = robot.model;
   KinematicData kin(km);

@@ -76,10 +76,10 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
   j["objective"] = result.planner == "rrtconnect" ? "path" : to_string(scenario.soo.objective);
   j["final_discomfort"] = result.final_discomfort;
   {
-    // Joints that end within 3 deg (or 3 mm) of a limit: a posture a person avoids.
+    // Joints the plan moved that end within 3 deg (or 3 mm) of a limit: a posture a person avoids.
     nlohmann::json near = nlohmann::json::array();
     if (!result.path.empty() && result.path.back().size() == scenario.robot.model.num_dof())
-      for (int d : joints_near_limit(scenario.robot.model, result.path.back()))
+      for (int d : moved_joints_near_limit(scenario.robot.model, result.path.front(), result.path.back()))
         near.push_back(scenario.robot.model.dof_names()[static_cast<size_t>(d)]);
     j["joints_near_limit"] = near;
   }

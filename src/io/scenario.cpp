@@ -678,37 +678,16 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
   return build([&] { return make_mesh(name, std::move(vertices), std::move(triangles), pose); });
 }
 
-// Joint names, or groups of the manikin's joints by name prefix -> sorted dof indices.
-const std::vector<std::pair<std::string, std::vector<std::string>>> kJointGroups = {
-    {"right_arm", {"r_shoulder_", "r_elbow_", "r_forearm_", "r_wrist_"}},
-    {"left_arm", {"l_shoulder_", "l_elbow_", "l_forearm_", "l_wrist_"}},
-    {"torso", {"lumbar_"}}, {"neck", {"neck_"}},
-    {"right_leg", {"r_hip_", "r_knee_"}}, {"left_leg", {"l_hip_", "l_knee_"}}};
-
-std::vector<int> group_dofs(const KinematicModel& km, const std::string& name) {
-  std::vector<int> out;
-  for (int k = 0; k < km.num_dof(); ++k) {
-    const std::string& jn = km.joint(km.frame_of_dof(k)).name;
-    bool hit = jn == name;
-    for (const auto& g : kJointGroups)
-      if (g.first == name)
-        for (const std::string& prefix : g.second)
-          if (jn.rfind(prefix, 0) == 0) hit = true;
-    if (hit) out.push_back(k);
-  }
-  return out;
-}
-
 std::vector<int> read_active(const Context& ctx, const YAML::Node& v, const std::string& what,
                              const KinematicModel& km) {
   std::vector<std::string> known;
   for (int k = 0; k < km.num_dof(); ++k) known.push_back(km.joint(km.frame_of_dof(k)).name);
-  for (const auto& g : kJointGroups) known.push_back(g.first);
+  for (const std::string& g : kManikinJointGroups) known.push_back(g);
   const auto items = ctx.list(v, what, "joint names or groups", 1, 1000);
   std::vector<bool> on(static_cast<size_t>(km.num_dof()), false);
   for (size_t i = 0; i < items.size(); ++i) {
     const std::string name = ctx.text(items[i], item_path(what, i));
-    const std::vector<int> dofs = group_dofs(km, name);
+    const std::vector<int> dofs = manikin_joint_group(km, name);
     if (dofs.empty())
       ctx.fail(items[i], "unknown joint or group '" + shorten(name) + "' in '" + what + "'" + suggestion(name, known));
     for (int k : dofs) on[static_cast<size_t>(k)] = true;
@@ -1031,7 +1010,7 @@ Task read_task(const Context& ctx, const YAML::Node& n, size_t i, const Scenario
 
   // The joints that move: the task's, or the planner's (a look turns the neck by default).
   if (auto v = m.find("active")) t.active_dofs = read_active(ctx, *v, path + ".active", model);
-  else if (t.kind == Task::Kind::look && manikin) t.active_dofs = group_dofs(model, "neck");
+  else if (t.kind == Task::Kind::look && manikin) t.active_dofs = manikin_joint_group(model, "neck");
   else t.active_dofs = s.soo.active_dofs;
 
   if (auto v = m.find("duration")) t.duration = ctx.duration(*v, path + ".duration");

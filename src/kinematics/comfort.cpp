@@ -38,15 +38,21 @@ double comfort_range(const KinematicModel& model, int d) {
 }
 
 double joint_discomfort(const KinematicModel& model, const ComfortModel& comfort, const VecX& q, int d) {
-  assert(q.size() == model.num_dof() && comfort.neutral.size() == q.size() && comfort.weight.size() == q.size());
+  assert(q.size() == model.num_dof());
+  return joint_discomfort(model, comfort, d, q[d]);
+}
+
+double joint_discomfort(const KinematicModel& model, const ComfortModel& comfort, int d, double x) {
+  const Eigen::Index n = model.num_dof();
+  assert(comfort.neutral.size() == n && comfort.weight.size() == n);
   const double range = comfort_range(model, d);
-  const double dn = (q[d] - comfort.neutral[d]) / range;
+  const double dn = (x - comfort.neutral[d]) / range;
   double v = comfort.weight[d] * dn * dn;
   if (has_limits(model, d)) {
-    const double up = (model.upper_limits()[d] - q[d]) / range;
-    const double low = (q[d] - model.lower_limits()[d]) / range;
-    const double gu = comfort.upper_gain.size() == q.size() ? comfort.upper_gain[d] : 1.0;
-    const double gl = comfort.lower_gain.size() == q.size() ? comfort.lower_gain[d] : 1.0;
+    const double up = (model.upper_limits()[d] - x) / range;
+    const double low = (x - model.lower_limits()[d]) / range;
+    const double gu = comfort.upper_gain.size() == n ? comfort.upper_gain[d] : 1.0;
+    const double gl = comfort.lower_gain.size() == n ? comfort.lower_gain[d] : 1.0;
     v += kDiscomfortLimitGain * (gu * limit_term(std::max(0.0, up)) + gl * limit_term(std::max(0.0, low)));
   }
   return v;
@@ -69,6 +75,13 @@ std::vector<int> joints_near_limit(const KinematicModel& model, const VecX& q, d
     const bool prismatic = model.joint(model.frame_of_dof(d)).type == JointType::prismatic;
     if (distance_to_limit(model, q, d) < (prismatic ? margin_m : margin)) out.push_back(d);
   }
+  return out;
+}
+
+std::vector<int> moved_joints_near_limit(const KinematicModel& model, const VecX& start, const VecX& q) {
+  std::vector<int> out;
+  for (int d : joints_near_limit(model, q))
+    if (start.size() != q.size() || start[d] != q[d]) out.push_back(d);
   return out;
 }
 

@@ -45,6 +45,7 @@
 #include <cmath>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <stdexcept>
 
@@ -397,11 +398,8 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
     // Gradient of D over the active joints (central differences of each joint's own term).
     for (int c = 0; c < k; ++c) {
       const int d = dofs[c];
-      VecX qp = q, qm = q;
       const double h = 1e-4;
-      qp[d] += h;
-      qm[d] -= h;
-      g[c] = (joint_discomfort(model, comfort, qp, d) - joint_discomfort(model, comfort, qm, d)) / (2 * h);
+      g[c] = (joint_discomfort(model, comfort, d, q[d] + h) - joint_discomfort(model, comfort, d, q[d] - h)) / (2 * h);
     }
     if (g.cwiseAbs().maxCoeff() <= 0.0) break;
     forward_kinematics(model, kin, q);
@@ -681,6 +679,34 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     const auto ta = Clock::now();
     auto attempt_left = [&] { return attempt_s - ms_since(ta) / 1000.0; };
     std::string failures;
+    // RRT-Connect from `from` to `goals` within what is left of the attempt; the escape it
+    // finds is `lead` (the way to `from`) then its path. Notes a failure in `failures`.
+    auto try_rrt = [&](const VecX& from, const std::vector<VecX>& goals, const std::string& kind,
+                       std::vector<VecX> lead) -> std::optional<Intervention> {
+      if (goals.empty()) {
+        failures += (failures.empty() ? "" : "; ") + std::string("no ") + kind;
+        return std::nullopt;
+      }
+      const double left = std::max(attempt_left(), 0.05 * attempt_s);
+      const RrtRun run = run_rrtconnect(world, from, goals, dofs, 0.8 * left, /*simplify=*/true,
+                                        /*full_simplify=*/true, 0.2 * left, seed,
+                                        stall.stop ? *stall.stop : StopCondition{});
+      if (!run.exact || run.path.size() < 2) {
+        failures += (failures.empty() ? "" : "; ") + std::string("RRT-Connect to ") + std::to_string(goals.size()) +
+                    " " + kind + " failed (" + run.status.asString() + ")";
+        return std::nullopt;
+      }
+      Intervention iv;
+      iv.kind = Intervention::Kind::follow_postures;
+      iv.postures = std::move(lead);
+      iv.postures.insert(iv.postures.end(), run.path.begin() + 1, run.path.end());
+      iv.source = name();
+      iv.note = "RRT-Connect escape, " + std::to_string(iv.postures.size()) + " waypoints, " +
+                format_ms(ms_since(t0)) + ", attempt " + std::to_string(attempt) + " (goals: " +
+                std::to_string(goals.size()) + " " + kind + "; solve " + format_ms(run.solve_ms) + ", simplify " +
+                format_ms(run.simplify_ms) + ")";
+      return iv;
+    };
     // Every second attempt starts where RRT-Connect on its own would, at the plan's start:
     // the walk back there is the planner's own path (each step of it known free), so soo-auto
     // can solve whatever RRT-Connect solves from the start, with the budget it has left; the
@@ -688,70 +714,22 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
     const bool from_start = attempt % 2 == 0 && stall.path && stall.path->size() > 1 &&
                             stall.path->front().size() == n && stall.path->back() == stall.posture;
     if (from_start) {
-      const std::vector<VecX> goals = sample_goal_postures(problem, options_.goal_samples, seed, 400, soo.active_dofs);
-      if (goals.empty()) {
-        failures = "no IK postures at the target from the start";
-      } else {
-        const double left = std::max(attempt_left(), 0.05 * attempt_s);
-        const RrtRun run = run_rrtconnect(world, stall.path->front(), goals, dofs, 0.8 * left, /*simplify=*/true,
-                                          /*full_simplify=*/true, 0.2 * left, seed,
-                                          stall.stop ? *stall.stop : StopCondition{});
-        if (run.exact && run.path.size() >= 2) {
-          Intervention iv;
-          iv.kind = Intervention::Kind::follow_postures;
-          iv.postures.assign(stall.path->rbegin() + 1, stall.path->rend());  // back to the start
-          iv.postures.insert(iv.postures.end(), run.path.begin() + 1, run.path.end());
-          iv.source = name();
-          iv.note = "RRT-Connect escape from the start (back along the path, then " +
-                    std::to_string(run.path.size() - 1) + " waypoints), " + format_ms(ms_since(t0)) + ", attempt " +
-                    std::to_string(attempt) + " (goals: " + std::to_string(goals.size()) +
-                    " IK postures at the target; solve " + format_ms(run.solve_ms) + ", simplify " +
-                    format_ms(run.simplify_ms) + ")";
-          return iv;
-        }
-        failures = "RRT-Connect from the start to " + std::to_string(goals.size()) + " IK postures failed (" +
-                   run.status.asString() + ")";
-      }
-      if (tried.empty()) tried = failures;
-      continue;
-    }
-    for (int phase = 0; phase < 2; ++phase) {
-      std::vector<VecX> goals;
-      std::string kind;
-      if (phase == 0) {
-        goals = sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs);
-        kind = "IK postures at the target";
-      } else {
-        if (attempt_left() < 0.25 * attempt_s) break;
-        goals = closer_goals(ms_since(t0) / 1000.0 + 0.5 * attempt_left(), seed);
-        kind = "closer postures from which SOO reaches";
-      }
-      if (goals.empty()) {
-        failures += (failures.empty() ? "" : "; ") + std::string("no ") + kind;
-        continue;
-      }
-      const double left = std::max(attempt_left(), 0.05 * attempt_s);
-      const RrtRun run = run_rrtconnect(world, stall.posture, goals, dofs, 0.8 * left, /*simplify=*/true,
-                                        /*full_simplify=*/true, 0.2 * left, seed,
-                                        stall.stop ? *stall.stop : StopCondition{});
-      if (!run.exact || run.path.size() < 2) {
-        failures += (failures.empty() ? "" : "; ") + std::string("RRT-Connect to ") + std::to_string(goals.size()) +
-                    " " + kind + " failed (" + run.status.asString() + ")";
-        continue;
-      }
-      Intervention iv;
-      iv.kind = Intervention::Kind::follow_postures;
-      iv.postures.assign(run.path.begin() + 1, run.path.end());
-      iv.source = name();
-      iv.note = "RRT-Connect escape, " + std::to_string(iv.postures.size()) + " waypoints, " +
-                format_ms(ms_since(t0)) + ", attempt " + std::to_string(attempt) + " (goals: " +
-                std::to_string(goals.size()) + " " + kind + "; solve " + format_ms(run.solve_ms) + ", simplify " +
-                format_ms(run.simplify_ms) + ")";
-      return iv;
+      if (auto iv = try_rrt(stall.path->front(), sample_goal_postures(problem, options_.goal_samples, seed, 400, soo.active_dofs),
+                            "IK postures at the target, from the start",
+                            std::vector<VecX>(stall.path->rbegin() + 1, stall.path->rend())))
+        return *iv;
+    } else {
+      if (auto iv = try_rrt(stall.posture, sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs),
+                            "IK postures at the target", {}))
+        return *iv;
+      if (attempt_left() >= 0.25 * attempt_s)
+        if (auto iv = try_rrt(stall.posture, closer_goals(ms_since(t0) / 1000.0 + 0.5 * attempt_left(), seed),
+                              "closer postures from which SOO reaches", {}))
+          return *iv;
     }
     if (tried.empty()) tried = failures;
     // No goal postures at all does not change with more time: say so and stop.
-    if (failures.find("RRT-Connect") == std::string::npos && attempt >= 2) break;
+    if (!from_start && failures.find("RRT-Connect") == std::string::npos && attempt >= 2) break;
   }
   if (attempt > 1) tried += " (" + std::to_string(attempt) + " attempts)";
   none.note = "no escape found in " + format_ms(ms_since(t0)) + " (" +

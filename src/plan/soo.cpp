@@ -172,6 +172,8 @@ struct SooPlanner::Impl {
   int combined = -1;                      // its candidate index (the last row of offsets)
   std::vector<int> movable;               // joints with a neighbour move
   MatX jac;                               // 6 x n
+  MatX jw;                                // 3 x movable: J W^-1
+  VecX jdq;                               // its least-norm step over the movable joints
   VecX joint_d;                           // joint_discomfort at q, per joint
 
   Impl(const PlanProblem& p, const SooOptions& o)
@@ -193,33 +195,32 @@ struct SooPlanner::Impl {
     for (int d = 0; d < n; ++d) joint_d[d] = joint_discomfort(km, problem.comfort, q, d);
   }
 
-  // Fills the combined move's row of offsets; false when there is none worth trying (no
-  // position goal, a direction along one axis only, or a zero step).
+  // Fills the combined move's row of offsets from the posture whose frames data.kin holds
+  // (q's); false when there is none worth trying (no position goal, a direction along one
+  // axis only, or a zero step). Allocates nothing: jac, jw and jdq are sized once.
   bool fill_combined() {
     int* row = &offsets[static_cast<size_t>(combined) * n];
     std::fill(row, row + n, 0);
     if (subgoals.empty() && problem.goal.kind != GoalKind::reach) return false;
     const Vec3 target = subgoals.empty() ? problem.goal.target : subgoals.back();
-    frame(q);
     const Vec3 e = target - data.kin.frames[ee].p;
     if (!(e.norm() > 0.0)) return false;
     frame_jacobian(km, data.kin, ee, jac);
     const int k = static_cast<int>(movable.size());
-    MatX Jw(3, k);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     for (int c = 0; c < k; ++c) {
       const int d = movable[c];
-      Jw.col(c) = jac.col(d).head<3>() / std::max(1e-9, problem.comfort.weight[d]);  // J W^-1
+      jw.col(c) = jac.col(d).head<3>() / std::max(1e-9, problem.comfort.weight[d]);  // J W^-1
+      A += jw.col(c) * jac.col(d).head<3>().transpose();
     }
-    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-    for (int c = 0; c < k; ++c) A += Jw.col(c) * jac.col(movable[c]).head<3>().transpose();
     A.diagonal().array() += 1e-4;
     const Vec3 y = A.ldlt().solve(e);
-    VecX dq = Jw.transpose() * y;  // W^-1 J^T (J W^-1 J^T + l^2)^-1 e
-    const double big = dq.cwiseAbs().maxCoeff();
+    jdq.noalias() = jw.transpose() * y;  // W^-1 J^T (J W^-1 J^T + l^2)^-1 e
+    const double big = jdq.cwiseAbs().maxCoeff();
     if (!(big > 0.0)) return false;
     int moved = 0;
     for (int c = 0; c < k; ++c) {
-      const double v = dq[c] / big;
+      const double v = jdq[c] / big;
       const int o = v >= 0.5 ? 1 : v <= -0.5 ? -1 : 0;
       row[movable[c]] = o;
       moved += o != 0;
@@ -406,15 +407,23 @@ struct SooPlanner::Impl {
     const bool check_stop = !stop.never();
     long long moves = 0;
     while (true) {
+      // The current posture's error; data.kin holds q's frames from here to the candidates.
+      const Frame& at_q = frame(q);
+      double here = 0.0;
       if (subgoals.empty()) {
-        if (goal_error(problem.goal, frame(q)).reached) {
+        const GoalError e = goal_error(problem.goal, at_q);
+        if (e.reached) {
           finish(SooState::reached);
           break;
         }
-      } else if ((frame(q).p - subgoals.back()).norm() <= problem.goal.tolerance) {
-        subgoals.pop_back();
-        lattice.reset(result.iterations);
-        continue;
+        here = e.cost;
+      } else {
+        here = (at_q.p - subgoals.back()).norm();
+        if (here <= problem.goal.tolerance) {
+          subgoals.pop_back();
+          lattice.reset(result.iterations);
+          continue;
+        }
       }
       if (result.iterations >= options.max_iterations) {
         finish(SooState::limit);
@@ -430,8 +439,6 @@ struct SooPlanner::Impl {
       // come first, ranked by distance plus the comfort cost of the move; the others follow by
       // distance alone. So SOO goes downhill whenever the paper's SOO could, and discomfort
       // only chooses among the ways down: it cannot make a local minimum of its own.
-      double here = 0.0;
-      if (comfort) here = subgoals.empty() ? goal_error(problem.goal, frame(q)).cost : (frame(q).p - subgoals.back()).norm();
       int valid = 0;
       const bool try_combined = comfort && combined >= 0 && fill_combined();
       for (int c = 0; c < ncand; ++c) {
@@ -509,6 +516,8 @@ SooPlanner::SooPlanner(const PlanProblem& problem, const SooOptions& options) {
       m.combined = m.ncand++;
       m.offsets.resize(static_cast<size_t>(m.ncand) * n, 0);
       m.jac.resize(6, n);
+      m.jw.resize(3, static_cast<Eigen::Index>(m.movable.size()));
+      m.jdq.resize(static_cast<Eigen::Index>(m.movable.size()));
     }
   }
   m.order.resize(static_cast<size_t>(m.ncand));

@@ -67,10 +67,7 @@ void fit_start(Scenario& s, std::shared_ptr<const SceneGeometry> scene) {
   for (const HandRest& h : s.start_intent->hands) {
     const std::string p = h.side == "left" ? "l_" : "r_";
     const int frame = km.frame_index(p + "hand");
-    std::vector<int> arm;
-    for (const char* j : {"shoulder_flexion", "shoulder_abduction", "shoulder_rotation", "elbow_flexion",
-                          "forearm_pronation", "wrist_flexion", "wrist_deviation"})
-      arm.push_back(km.dof_index(p + j));
+    const std::vector<int> arm = manikin_joint_group(km, h.side + "_arm");
     IkOptions ik;
     ik.tolerance = 0.002;
     ik.max_iterations = 300;
@@ -211,7 +208,7 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       // walk into the trap and back out is not a motion anyone makes); the stall records keep
       // their iterations, the path its first and last postures.
       const bool escaped = std::any_of(r.stalls.begin(), r.stalls.end(), [](const StallRecord& rec) {
-        return rec.applied && rec.source == "rrtconnect-escape";
+        return rec.applied && rec.source == EscapeAdvisor::kName;
       });
       if (escaped && r.path.size() > 2) {
         const auto t0 = std::chrono::steady_clock::now();
