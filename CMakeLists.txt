@@ -83,10 +83,29 @@ manikin_layer(manikin_render render PUBLIC manikin_plan)
 manikin_layer(manikin_study study PUBLIC manikin_render PRIVATE TBB::tbb)
 manikin_layer(manikin_evaluate evaluate PUBLIC manikin_study manikin_physics manikin_ergo nlohmann_json::nlohmann_json)
 manikin_layer(manikin_io io PUBLIC manikin_evaluate nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+# The studio's server: Boost.Beast (header-only) for HTTP and the WebSocket (docs/studio.md).
+manikin_layer(manikin_studio studio PUBLIC manikin_io PRIVATE Boost::headers)
 
 # Everything, for the apps, tests, benchmarks and tools.
 add_library(manikin INTERFACE)
-target_link_libraries(manikin INTERFACE manikin_io)
+target_link_libraries(manikin INTERFACE manikin_studio)
+
+# The studio's page (web/): three.js bundled by esbuild into build/web, which the binary
+# serves. npm ci (make deps) puts the pinned packages of web/package-lock.json in web/node_modules.
+set(MANIKIN_WEB_OUT ${CMAKE_BINARY_DIR}/web)
+find_program(NODE_EXECUTABLE node)
+file(GLOB MANIKIN_WEB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/src/*.js)
+if(NODE_EXECUTABLE AND EXISTS ${CMAKE_SOURCE_DIR}/web/node_modules/esbuild AND EXISTS ${CMAKE_SOURCE_DIR}/web/build.mjs)
+  add_custom_command(
+    OUTPUT ${MANIKIN_WEB_OUT}/app.js ${MANIKIN_WEB_OUT}/index.html
+    COMMAND ${NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/web/build.mjs ${MANIKIN_WEB_OUT}
+    DEPENDS ${MANIKIN_WEB_SOURCES} ${CMAKE_SOURCE_DIR}/web/index.html ${CMAKE_SOURCE_DIR}/web/app.css
+            ${CMAKE_SOURCE_DIR}/web/build.mjs ${CMAKE_SOURCE_DIR}/web/package-lock.json
+    COMMENT "Bundling the studio's page (esbuild)")
+  add_custom_target(studio_web ALL DEPENDS ${MANIKIN_WEB_OUT}/app.js)
+else()
+  message(WARNING "The studio's page is not built: node or web/node_modules is missing (make deps runs npm ci in web/)")
+endif()
 
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/manikin/main.cpp)
   message(FATAL_ERROR "apps/manikin/main.cpp is missing")
@@ -95,7 +114,10 @@ add_executable(manikin_cli apps/manikin/main.cpp)
 set_target_properties(manikin_cli PROPERTIES OUTPUT_NAME manikin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(manikin_cli PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin_cli PRIVATE manikin CLI11::CLI11)
-target_compile_definitions(manikin_cli PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(manikin_cli PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}" MANIKIN_STUDIO_ASSETS="${MANIKIN_WEB_OUT}")
+if(TARGET studio_web)
+  add_dependencies(manikin_cli studio_web)
+endif()
 
 # Programs that regenerate the tables of docs/ (tools/gen_*.cpp, e.g. gen_validation).
 file(GLOB MANIKIN_TOOLS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/gen_*.cpp)
@@ -137,6 +159,15 @@ if(MANIKIN_BUILD_TESTS)
   # compare with plain FCL.
   target_link_libraries(test_physics PRIVATE mujoco::mujoco)
   target_link_libraries(test_collision PRIVATE fcl)
+  target_link_libraries(test_studio PRIVATE Boost::headers)  # its HTTP and WebSocket clients
+  # The studio in a real browser: node's test runner with playwright-core driving Debian's
+  # chromium (tests/browser/; it skips with a message where chromium is missing).
+  if(NODE_EXECUTABLE AND EXISTS ${CMAKE_SOURCE_DIR}/tests/browser/studio.test.mjs)
+    add_test(NAME browser_studio COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_SOURCE_DIR}/tests/browser/studio.test.mjs)
+    set_tests_properties(browser_studio PROPERTIES
+      ENVIRONMENT "MANIKIN_BIN=$<TARGET_FILE:manikin_cli>;MANIKIN_REPO=${CMAKE_SOURCE_DIR};SHOTS_DIR=${CMAKE_BINARY_DIR}/studio-shots"
+      TIMEOUT 900 RUN_SERIAL TRUE)
+  endif()
   # The layering: no source includes a header of a layer above its own.
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_FOUND)

@@ -4,7 +4,7 @@ JOBS  ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 MANIKIN = $(BUILD)/bin/manikin
 
-.PHONY: all deps configure build demo test tsan bench compare compare-hard clean
+.PHONY: all deps configure build demo test tsan bench compare compare-hard studio clean
 
 all: build
 
@@ -20,6 +20,11 @@ build: configure
 # The main job: the design paper's cases, planned and drawn, with a summary page.
 demo: build
 	bash scripts/demo.sh $(MANIKIN) out/demo
+
+# The studio on the maintenance example (docs/studio.md); PORT=0 takes any free port.
+PORT ?= 8421
+studio: build
+	$(MANIKIN) studio examples/maintenance/housing-male-p50.yaml --port $(PORT)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

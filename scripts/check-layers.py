@@ -24,9 +24,10 @@ LAYERS = {
     "render": (5, ["render.hpp"], "render"),
     "study": (6, ["scenario.hpp", "study.hpp"], "study"),
     "evaluate": (7, ["accessibility.hpp", "evaluate.hpp"], "evaluate"),
-    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp"], "io"),
+    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp", "scenario_edit.hpp"], "io"),
+    "studio": (9, ["studio.hpp"], "studio"),
 }
-APPS_RANK = 9
+APPS_RANK = 10
 
 
 def main() -> int:

@@ -17,8 +17,13 @@
 #include "manikin/mjcf_export.hpp"
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
+#include "manikin/studio.hpp"
 
 #include <CLI/CLI.hpp>
+#include <pthread.h>
+#include <csignal>
+#include <cstdlib>
+#include <thread>
 
 #include <cstdio>
 #include <filesystem>
@@ -467,6 +472,65 @@ int run_fatigue(const FatigueArgs& a) {
 
 }  // namespace
 
+struct StudioArgs {
+  std::string file;
+  std::string host = "127.0.0.1";
+  int port = 8421;
+  bool open = false;
+  std::string assets = MANIKIN_STUDIO_ASSETS;
+};
+
+// The studio until Ctrl-C (SIGINT) or SIGTERM: a thread waits for the signal and stops the
+// server, so that the planner thread is cancelled and joined and nothing is left half-written.
+int run_studio(const StudioArgs& a) {
+  if (a.file.empty())
+    throw InputError("manikin studio needs a scenario file, for example: manikin studio "
+                     "examples/maintenance/housing-male-p50.yaml");
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // every thread made from here on too
+  StudioSession session(a.file);
+  StudioServerOptions opt;
+  opt.host = a.host;
+  opt.port = a.port;
+  opt.assets = a.assets;
+  if (a.host != "127.0.0.1" && a.host != "::1")
+    std::cerr << "manikin studio: warning: listening on " << a.host
+              << " lets other machines drive this studio and read the files below " << session.folder() << "\n";
+  if (!std::filesystem::exists(std::filesystem::path(a.assets) / "index.html"))
+    std::cerr << "manikin studio: warning: the page is not built (no index.html in " << a.assets
+              << "); run make, or give --assets DIR\n";
+  opt.on_listening = [&](const std::string& url) {
+    std::cout << "manikin studio: " << url << std::endl;
+    std::cout << "  " << session.scenario().name << " from " << a.file << "; Ctrl-C stops" << std::endl;
+    if (a.open) {
+      const std::string cmd = "xdg-open '" + url + "' >/dev/null 2>&1 &";
+      if (std::system(cmd.c_str()) != 0) std::cerr << "manikin studio: could not open a browser; open " << url << "\n";
+    }
+  };
+  StudioServer server(session, opt);
+  std::thread watcher([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    server.stop();
+  });
+  try {
+    server.run();
+  } catch (...) {
+    pthread_kill(watcher.native_handle(), SIGTERM);
+    watcher.join();
+    throw;
+  }
+  if (watcher.joinable()) {
+    pthread_kill(watcher.native_handle(), SIGTERM);
+    watcher.join();
+  }
+  std::cout << "manikin studio: stopped" << std::endl;
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"manikin: plans a robot's or a virtual human's reach in a scene and checks it"};
   app.set_version_flag("--version", std::string("manikin ") + MANIKIN_VERSION);
@@ -545,6 +609,16 @@ int main(int argc, char** argv) {
   fatigue->add_option("--points", fatigue_args.points, "samples of the curve (default 101)");
   fatigue->add_flag("--json", fatigue_args.json, "print JSON (s, fractions of MVC, %)");
 
+  StudioArgs studio_args;
+  CLI::App* studio = app.add_subcommand(
+      "studio", "serve the studio: the scenario in 3D in a browser, planning live, a person's help at a stall, "
+                "scene edits, evaluation, save (docs/studio.md)");
+  studio->add_option("FILE", studio_args.file, "scenario file (YAML)");
+  studio->add_option("--port", studio_args.port, "TCP port (default 8421; 0: any free port)")->check(CLI::Range(0, 65535));
+  studio->add_option("--host", studio_args.host, "address to listen on (default 127.0.0.1, this machine only)");
+  studio->add_flag("--open", studio_args.open, "open the page in the default browser (xdg-open)");
+  studio->add_option("--assets", studio_args.assets, "folder of the built page (default: the build's web/)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -559,6 +633,7 @@ int main(int argc, char** argv) {
     if (*fatigue) return run_fatigue(fatigue_args);
     if (*evaluate_cmd) return run_evaluate(evaluate_args);
     if (*export_cmd) return run_export_mjcf(export_args);
+    if (*studio) return run_studio(studio_args);
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;

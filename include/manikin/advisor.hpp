@@ -20,7 +20,10 @@ class ScriptedAdvisor : public Advisor {
  public:
   explicit ScriptedAdvisor(std::vector<ScriptedAction> actions) : actions_(std::move(actions)) {}
   std::string name() const override { return "script"; }
+  // The first action for the stall (its source: the action's own, "script" when it has none).
   Intervention advise(const StallContext& stall) override;
+  // Every action for the stall, in the order given: applied together as one answer.
+  std::vector<Intervention> advise_all(const StallContext& stall) override;
 
  private:
   std::vector<ScriptedAction> actions_;
@@ -52,6 +55,8 @@ class ChainAdvisor : public Advisor {
   bool empty() const { return advisors_.empty(); }
   std::string name() const override;
   Intervention advise(const StallContext& stall) override;
+  // The first advisor whose answer has help in it gives the whole answer.
+  std::vector<Intervention> advise_all(const StallContext& stall) override;
 
  private:
   std::vector<Advisor*> advisors_;
@@ -68,6 +73,11 @@ class OffsetAdvisor : public Advisor {
     StallContext s = stall;
     s.stall_index += offset_;
     return inner_.advise(s);
+  }
+  std::vector<Intervention> advise_all(const StallContext& stall) override {
+    StallContext s = stall;
+    s.stall_index += offset_;
+    return inner_.advise_all(s);
   }
 
  private:

@@ -102,6 +102,9 @@ class Advisor {
   virtual std::string name() const = 0;
   // Kind::none means "no help": the planner stops and reports the stall.
   virtual Intervention advise(const StallContext& stall) = 0;
+  // The whole answer to a stall: one or several interventions applied together (a person who
+  // changes the step and gives a guide at once). By default the one of advise().
+  virtual std::vector<Intervention> advise_all(const StallContext& stall) { return {advise(stall)}; }
 };
 
 // One stall and what was done about it: the stall's context and one intervention (a stall
@@ -253,10 +256,15 @@ class SooPlanner {
   std::unique_ptr<Impl> impl_;
 };
 
+// Watches a run: called on the planner's thread after every iteration and on every change of
+// state (SooPlanner::set_observer); it may block (a studio holds a paused run there).
+using SooObserver = std::function<void(const SooSnapshot&)>;
+
 // SOO with the paper's local-minimum rule, the loop over SooPlanner with a blocking advisor:
-// on a stall asks `advisor` (may be null: then a stall ends the run). `stop` cancels it.
+// on a stall asks `advisor` (may be null: then a stall ends the run) for its whole answer
+// (Advisor::advise_all). `stop` cancels it; `observer` (may be empty) watches every iteration.
 PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor,
-                    const StopCondition& stop = {});
+                    const StopCondition& stop = {}, const SooObserver& observer = {});
 
 // OMPL RRT-Connect from start to the target as a planner in its own right (the baseline),
 // with the same collision world and the same continuous-motion resolution. Defined in

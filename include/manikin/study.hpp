@@ -50,6 +50,9 @@ struct RunOptions {
   // a motion-capture guide. Not owned; may be null.
   Advisor* advisor = nullptr;
   StopCondition stop;            // cancels the run (the task in progress ends cancelled)
+  // Watches SOO's iterations (task index, snapshot), on the planning thread; may block there
+  // (the studio holds a paused run in it). Empty: not watched. RRT-Connect is not observed.
+  std::function<void(size_t task, const SooSnapshot&)> observer;
 };
 
 // Runs the planner on each task in turn, from the posture the previous one ended in, with the

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <charconv>
 #include <limits>
 #include <optional>
 #include <string>
@@ -69,6 +70,14 @@ inline std::string shorten(const std::string& s) {
     out += (c == '\n' || c == '\t' || c == '\r') ? ' ' : c;
   }
   return out;
+}
+
+// The shortest text that reads back as the same double ("0.1", "1e-07"; -0 as "0").
+inline std::string shortest_number(double v) {
+  if (v == 0.0) return "0";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 }  // namespace manikin

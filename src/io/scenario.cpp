@@ -750,7 +750,7 @@ ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const 
                                  const KinematicModel& model) {
   Map m(ctx, n, path, "a map like {on_stall: 1, set_step: 0.06 rad}");
   const std::vector<std::string> actions = {"set_step", "set_posture", "follow_guide"};
-  m.allow({"on_stall", "set_step", "set_posture", "follow_guide", "note"});
+  m.allow({"on_stall", "set_step", "set_posture", "follow_guide", "note", "source"});
   ScriptedAction a;
   a.on_stall = static_cast<int>(ctx.whole(m.require("on_stall"), m.path("on_stall"), 1, std::numeric_limits<int>::max()));
   std::vector<std::string> given;
@@ -762,6 +762,15 @@ ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const 
                                     "'): give each its own item");
   Intervention& iv = a.action;
   iv.source = "script";
+  if (auto v = m.find("source")) {
+    // Who gave it: a scripted action, or a person's answer saved by the studio (replayed as
+    // given, and recorded with its source).
+    iv.source = ctx.text(*v, m.path("source"));
+    const std::vector<std::string> sources = {"script", "person"};
+    if (std::find(sources.begin(), sources.end(), iv.source) == sources.end())
+      ctx.fail(*v, "'" + m.path("source") + "' must be script or person, got '" + shorten(iv.source) + "'" +
+                       suggestion(iv.source, sources));
+  }
   if (auto v = m.find("note")) iv.note = ctx.text(*v, m.path("note"));
   if (auto v = m.find("set_step")) {
     iv.kind = Intervention::Kind::set_step;

@@ -1,6 +1,7 @@
 // The MJCF writer (MuJoCo 2.2): robot bodies, joints, inertials, geoms and sites; the scene as
 // static geoms of the world body. Plain text: this file needs no MuJoCo header.
 #include "manikin/physics.hpp"
+#include "manikin/text.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -24,12 +25,7 @@ namespace manikin {
 
 namespace physics_detail {
 
-std::string num(double v) {
-  if (v == 0.0) return "0";  // also turns -0 into 0
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest text that reads back exactly
-  return std::string(buf, r.ptr);
-}
+std::string num(double v) { return shortest_number(v); }  // also turns -0 into 0
 
 
 std::string unique_name(std::string base, std::set<std::string>& used) {

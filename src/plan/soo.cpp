@@ -631,9 +631,10 @@ PlanResult SooPlanner::finish() {
 }
 
 PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advisor* advisor,
-                    const StopCondition& stop) {
+                    const StopCondition& stop, const SooObserver& observer) {
   const auto t0 = Clock::now();
   SooPlanner planner(problem, options);
+  if (observer) planner.set_observer(observer);
   while (!planner.finished()) {
     const SooEvent e = planner.run(stop);
     if (!e.stall) continue;  // finished (reached, limit, cancelled, stalled for good)
@@ -643,14 +644,19 @@ PlanResult plan_soo(const PlanProblem& problem, const SooOptions& options, Advis
     }
     StallContext ctx = *e.stall;
     ctx.stop = &stop;
-    Intervention act = advisor->advise(ctx);
-    if (act.source.empty()) act.source = advisor->name();
+    std::vector<Intervention> answer = advisor->advise_all(ctx);
+    for (Intervention& act : answer)
+      if (act.source.empty()) act.source = advisor->name();
     if (stop.cancelled()) {
       // Cancelled while the advisor was working: its answer is not applied.
       planner.cancel();
       continue;
     }
-    planner.apply(act);
+    if (answer.empty()) {
+      planner.decline();
+      continue;
+    }
+    planner.apply(answer);
   }
   // Planning time, advice included; the dense re-check in finish() is verification, timed apart.
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

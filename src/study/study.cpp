@@ -203,7 +203,9 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       SooOptions opt = scenario.soo;
       opt.active_dofs = t.active_dofs;
       OffsetAdvisor advisor(chain, joined.stall_count);
-      r = plan_soo(problem, opt, chain.empty() ? nullptr : &advisor, options.stop);
+      SooObserver observer;
+      if (options.observer) observer = [&options, i](const SooSnapshot& snap) { options.observer(i, snap); };
+      r = plan_soo(problem, opt, chain.empty() ? nullptr : &advisor, options.stop, observer);
       // soo-auto: a path through an escape is shortcut as RRT-Connect's is simplified (the
       // walk into the trap and back out is not a motion anyone makes); the stall records keep
       // their iterations, the path its first and last postures.
