@@ -14,6 +14,7 @@
 #include <boost/beast/websocket.hpp>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -407,4 +408,38 @@ TEST(StudioServer, TwentyPagesFollowOneRunOverWebSockets) {
     EXPECT_TRUE(stalled);
   }
   EXPECT_EQ(request(srv.port, http::verb::get, "/api/state").status, 200);
+}
+
+// Under ThreadSanitizer (make tsan): commands from several threads while the planner's thread
+// runs, pauses and waits at a stall, and pages following it over the server.
+TEST(ThreadsStudio, CommandsFromManyThreadsWhileThePlannerRuns) {
+  Served srv(housing_copy("threads"));
+  StudioSession& s = *srv.session;
+  std::atomic<bool> done{false};
+  std::vector<std::thread> readers;
+  for (int t = 0; t < 3; ++t)
+    readers.emplace_back([&] {
+      while (!done) {
+        (void)s.state_json();
+        (void)s.events_after(s.last_event() - 3, 0.001);
+        (void)request(srv.port, http::verb::get, "/api/state");
+      }
+    });
+  WsClient page(srv.port);
+  s.command({{"cmd", "step"}, {"n", 3}});
+  wait_state(s, "paused");
+  std::thread stepper([&] { s.command({{"cmd", "step"}, {"n", 2}}); });
+  stepper.join();
+  wait_state(s, "paused");
+  s.command({{"cmd", "run"}});
+  wait_state(s, "stalled");
+  std::thread helper([&] { s.command({{"cmd", "guide_points"}, {"points", kViaPoints}}); });
+  helper.join();
+  EXPECT_TRUE(page.command({{"cmd", "resume"}}, 1)["ok"].get<bool>());
+  wait_state(s, "reached");
+  s.command({{"cmd", "undo"}});
+  wait_state(s, "stalled");
+  s.command({{"cmd", "cancel"}});
+  done = true;
+  for (std::thread& t : readers) t.join();
 }

@@ -86,6 +86,10 @@ struct Evaluation {
 // `threads` threads (0: all cores; 1: serially); the numbers are the same either way.
 Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members = {}, int threads = 0);
 
+// The RULA task of a scenario as the evaluation scores it: the load score from its heaviest
+// task load, the muscle use from its longest hold, seated support when it is seated.
+RulaTask scenario_rula_task(const Scenario& scenario);
+
 // evaluation.json (SI units: m, rad, s, N m, %).
 nlohmann::json evaluation_to_json(const Evaluation& e);
 // report.html: one self-contained page (inline SVG plots and pictures).

@@ -340,17 +340,7 @@ void fatigue_channels(const Scenario& s, const Member& member, MemberReport& r) 
 // RULA over the timeline: the load score from the heaviest task load, muscle use from the
 // longest hold.
 RulaProfile rula_over_timeline(const Scenario& s, const Timeline& tl) {
-  RulaTask rt;
-  double max_load = 0.0, longest_hold = 0.0;
-  for (const Task& t : s.tasks) {
-    max_load = std::max(max_load, t.load);
-    if (t.kind == Task::Kind::hold) longest_hold = std::max(longest_hold, t.duration);
-  }
-  rt.load_kg = max_load / kGravity;
-  rt.pattern = longest_hold > 0.0 ? RulaLoadPattern::static_load : RulaLoadPattern::intermittent;
-  rt.static_posture = longest_hold > 60.0;
-  rt.sitting_well_supported = s.stance == "sitting";
-  return rula_profile(s.robot.model, tl.q, tl.time, rt);
+  return rula_profile(s.robot.model, tl.q, tl.time, scenario_rula_task(s));
 }
 
 // The component whose visibility is measured: the scenario's, else the obstacle nearest to the
@@ -554,6 +544,20 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
 }
 
 }  // namespace
+
+RulaTask scenario_rula_task(const Scenario& s) {
+  RulaTask rt;
+  double max_load = 0.0, longest_hold = 0.0;
+  for (const Task& t : s.tasks) {
+    max_load = std::max(max_load, t.load);
+    if (t.kind == Task::Kind::hold) longest_hold = std::max(longest_hold, t.duration);
+  }
+  rt.load_kg = max_load / kGravity;
+  rt.pattern = longest_hold > 0.0 ? RulaLoadPattern::static_load : RulaLoadPattern::intermittent;
+  rt.static_posture = longest_hold > 60.0;
+  rt.sitting_well_supported = s.stance == "sitting";
+  return rt;
+}
 
 Evaluation evaluate(const Scenario& scenario, const std::vector<std::string>& members_in, int threads) {
   const auto t0 = std::chrono::steady_clock::now();

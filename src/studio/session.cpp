@@ -127,6 +127,7 @@ struct StudioSession::Impl {
   json snapshot;                                   // the latest, as sent
   json stall;                                      // the pending stall
   json result;                                     // the last finished plan (null: none)
+  std::vector<VecX> frame_postures;                // the postures of its frames
   Clock::time_point last_publish{};
   std::thread worker;
   std::atomic<bool> cancel{false};
@@ -263,6 +264,16 @@ struct StudioSession::Impl {
       s_.snapshot["hand"] = vec(ee.p);
       s_.snapshot["distance"] = ctx.distance;
       s_.snapshot["poses"] = s_.poses_of(world_, kin, ctx.posture);
+      // The hand's way to the stall (at most 2000 points, evenly), for the page's trace.
+      if (ctx.path && !ctx.path->empty()) {
+        json trace = json::array();
+        const size_t n = ctx.path->size(), count = std::min<size_t>(n, 2000);
+        for (size_t k = 0; k < count; ++k) {
+          const size_t i = count == 1 ? 0 : (k * (n - 1)) / (count - 1);
+          trace.push_back(vec(end_effector_frame(*ctx.problem, kin, (*ctx.path)[i]).p));
+        }
+        s_.stall["trace"] = std::move(trace);
+      }
       s_.publish("stall", s_.stall);
       s_.set_state_locked("stalled");
       for (;;) {
@@ -333,9 +344,9 @@ struct StudioSession::Impl {
         counted = snap.iteration;
         if (step_budget > 0 && --step_budget == 0) pause = true;
       }
-      // At most 50 snapshots a second while running (the page draws at 60 Hz); every one
+      // At most about 60 snapshots a second while running (the page draws at 60 Hz); every one
       // while stepping or pausing.
-      const bool due = pause || step_budget >= 0 || Clock::now() - last_publish >= std::chrono::milliseconds(20);
+      const bool due = pause || step_budget >= 0 || Clock::now() - last_publish >= std::chrono::milliseconds(15);
       if (due) {
         snapshot = make_snapshot(*w, kin, task, snap.iteration, snap.step, snap.error.distance, snap.posture,
                                  snap.end_effector.p);
@@ -349,9 +360,10 @@ struct StudioSession::Impl {
     };
     PlanResult r;
     json out;
+    std::vector<VecX> postures;
     try {
       r = plan_scenario(s, *w, o);
-      out = result_json(s, *w, r);
+      out = result_json(s, *w, r, postures);
     } catch (const std::exception& e) {
       message("error", std::string("the plan failed: ") + e.what());
       std::lock_guard<std::mutex> lk(m);
@@ -364,6 +376,7 @@ struct StudioSession::Impl {
     running = false;
     waiting = false;
     result = out;
+    frame_postures = std::move(postures);
     KinematicData k2(w->kinematics());
     const PlanProblem p = make_problem(s, *w, first_reach_task(s));
     const VecX& q = r.path.empty() ? s.start : r.path.back();
@@ -377,7 +390,7 @@ struct StudioSession::Impl {
 
   // The finished plan for the page: result.json's content, the person's answers and the
   // motion as frames timed at the evaluation's hand speed.
-  json result_json(const Scenario& s, const CollisionModel& w, const PlanResult& r) const {
+  json result_json(const Scenario& s, const CollisionModel& w, const PlanResult& r, std::vector<VecX>& postures) const {
     json out;
     out["status"] = to_string(r.status);
     out["planner"] = r.planner;
@@ -403,6 +416,7 @@ struct StudioSession::Impl {
       time.push_back(arc.back() > 0 ? total * arc[i] / arc.back() : total * double(k) / std::max<size_t>(1, count - 1));
       hand.push_back(vec(r.end_effector[i]));
       poses.push_back(poses_of(w, kin, r.path[i]));
+      postures.push_back(r.path[i]);
     }
     out["frames"] = {{"time", time}, {"hand", hand}, {"poses", poses}};
     return out;
@@ -489,7 +503,7 @@ bool StudioSession::wait_idle(double timeout_s) const {
       std::lock_guard<std::mutex> lk(impl_->m);
       if (!impl_->running || impl_->waiting || impl_->state == "paused") return true;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   return false;
 }
@@ -715,8 +729,18 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       std::lock_guard<std::mutex> lk(s.m);
       with.interventions.insert(with.interventions.end(), s.person.begin(), s.person.end());
     }
+    std::vector<VecX> frames;
+    {
+      std::lock_guard<std::mutex> lk(s.m);
+      frames = s.frame_postures;
+    }
     const Evaluation e = evaluate(with, sc->manikin ? std::vector<std::string>{sc->manikin->member} : std::vector<std::string>{});
-    return {{"ok", true}, {"evaluation", evaluation_to_json(e)}};
+    json out = {{"ok", true}, {"evaluation", evaluation_to_json(e)}};
+    // RULA at each frame of the page's timeline (the evaluation's own samples are of the timed,
+    // shortcut motion), scored as the evaluation scores it.
+    if (sc->manikin && !frames.empty())
+      out["frames_rula"] = rula_profile(km, frames, {}, scenario_rula_task(*sc)).grand;
+    return out;
   }
 
   // ---- changes: one at a time ----
@@ -750,7 +774,13 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
     return json{{"ok", true}, {"state", s.state}};
   }
   if (cmd == "step") {
-    const long n = req.contains("n") ? static_cast<long>(json_number(req["n"], "n", 1, 1e6)) : 1;
+    long n = 1;
+    if (req.contains("n")) {
+      const json& v = req["n"];
+      if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1000000)
+        throw InputError("'n' must be a whole number of iterations from 1 to 1000000");
+      n = static_cast<long>(v.get<long long>());
+    }
     bool start = false;
     {
       std::lock_guard<std::mutex> lk(s.m);
@@ -779,6 +809,7 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       s.person_yaml.clear();
       s.queued.clear();
       s.result = nullptr;
+      s.frame_postures.clear();
       s.state = "idle";
     }
     s.publish_start();
