@@ -217,6 +217,7 @@ struct StudioSession::Impl {
     s["poses"] = poses_of(w, kin, q);
     s["colliding"] = json::array();
     s["queued"] = queued.size();
+    s["answers"] = person.size();
     return s;
   }
   void publish_snapshot_locked() {
@@ -239,6 +240,7 @@ struct StudioSession::Impl {
     if (snapshot.is_object()) {
       snapshot["state"] = s;
       snapshot["queued"] = queued.size();
+      snapshot["answers"] = person.size();
     }
     publish_snapshot_locked();
   }
@@ -576,6 +578,22 @@ nlohmann::json StudioSession::scene_json() const {
                        {"tolerance", t.goal.tolerance}});
   }
   j["targets"] = std::move(targets);
+  // A single top-level target can be moved in the page (edit_target_yaml); a task list is
+  // edited in the file.
+  bool target_editable = false;
+  {
+    std::string yaml;
+    {
+      std::lock_guard<std::mutex> lk(impl_->m);
+      yaml = impl_->text;
+    }
+    try {
+      (void)edit_target_yaml(yaml, s, s.target);
+      target_editable = true;
+    } catch (const InputError&) {
+    }
+  }
+  j["target_editable"] = target_editable;
   const KinematicModel& km = w->kinematics();
   json joints = json::array();
   for (int k = 0; k < km.num_dof(); ++k) {

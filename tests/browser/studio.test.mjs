@@ -159,32 +159,6 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     const shown = Number.parseFloat(await page.textContent('#distance'));
     assert.ok(Math.abs(shown - state.distance * 100) <= 0.051, `page ${shown} cm, server ${state.distance * 100} cm`);
 
-    // drag the hand with real mouse events, while stalled: back out of the housing (toward -x,
-    // to the left from this camera), then undo what the drag queued
-    await page.click('#drag-mode');
-    const queuedBefore = await page.evaluate(() => window.studio.queued);
-    const start = await page.evaluate(() => window.studio.project(window.studio.handPosition()));
-    await page.mouse.move(start.x, start.y);
-    await page.mouse.down();
-    for (let i = 1; i <= 10; i++) {
-      await page.mouse.move(start.x - 4 * i, start.y + i, { steps: 1 });
-      await sleep(40);
-    }
-    await page.mouse.up();
-    await page.waitForFunction((n) => window.studio.dragTimes.length >= n, 1, { timeout: 30000 });
-    await sleep(500);
-    const dragTimes = await page.evaluate(() => window.studio.dragTimes);
-    measure('drag_p95_ms', percentile(dragTimes, 95), 'ms');
-    measure('drag_moves_answered', dragTimes.length, '');
-    measure('ik_roundtrip_p95_ms', percentile(await page.evaluate(() => window.studio.ikTimes), 95), 'ms');
-    await shot(page, '03-drag.png');
-    await page.click('#drag-mode');
-    const queuedAfter = await page.evaluate(() => window.studio.queued);
-    if (queuedAfter > queuedBefore) {
-      await page.click('#undo');
-      await page.waitForFunction((n) => window.studio.queued === n, queuedBefore, { timeout: 10000 });
-    }
-
     // the person's via-points, then Resume: reached
     const guide = await page.evaluate(() => window.studio.command({ cmd: 'guide_points', points: [[0.14, -0.20, 1.00], [0.18, -0.20, 1.10]] }));
     assert.equal(guide.ok, true, JSON.stringify(guide));
@@ -196,6 +170,51 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     await page.waitForFunction(() => !document.getElementById('timeline').disabled);
     await page.check('#transparent'); // the hand inside the housing
     await shot(page, '04-reached.png');
+
+    // Undo: the plan runs again without the via-points, back to the same stall
+    from = await page.evaluate(() => window.studio.logCount);
+    await page.click('#undo');
+    const again = await outcomeAfter(page, from);
+    assert.deepEqual(again, stalled, 'undo replays to the stall the via-points answered');
+
+    // the hand dragged through the opening with real mouse events: from the side the drag
+    // plane is the x-z plane through the hand (y = -20 cm, the opening's middle); up in front
+    // of the wall, then in below the bracket. The arm follows by IK; the collision-free
+    // postures of the drag become the guide; Resume: reached.
+    await page.click('#view-side');
+    await page.click('#drag-mode');
+    const way = [[0.16, -0.2, 0.95], [0.16, -0.2, 1.05], [0.22, -0.2, 1.07], [0.30, -0.2, 1.07], [0.40, -0.2, 1.08]];
+    let prev = await page.evaluate(() => window.studio.project(window.studio.handPosition()));
+    await page.mouse.move(prev.x, prev.y);
+    await page.mouse.down();
+    for (const p of way) {
+      const next = await page.evaluate((q) => window.studio.project(q), p);
+      for (let k = 1; k <= 12; k++) {
+        await page.mouse.move(prev.x + ((next.x - prev.x) * k) / 12, prev.y + ((next.y - prev.y) * k) / 12);
+        await sleep(30);
+      }
+      prev = next;
+    }
+    await page.mouse.up();
+    await page.waitForFunction(() => window.studio.queued >= 1, null, { timeout: 30000 });
+    const dragTimes = await page.evaluate(() => window.studio.dragTimes);
+    measure('drag_p95_ms', percentile(dragTimes, 95), 'ms');
+    measure('drag_median_ms', percentile(dragTimes, 50), 'ms');
+    measure('drag_moves_answered', dragTimes.length, '');
+    measure('ik_roundtrip_p95_ms', percentile(await page.evaluate(() => window.studio.ikTimes), 95), 'ms');
+    const hand = await page.evaluate(() => window.studio.handPosition());
+    assert.ok(hand[0] > 0.3, `the dragged hand is inside the housing: ${hand}`);
+    await shot(page, '03-drag.png');
+    await page.click('#drag-mode');
+    from = await page.evaluate(() => window.studio.logCount);
+    await page.click('#resume');
+    const dragged = await outcomeAfter(page, from);
+    assert.equal(dragged.status, 'reached', `through the opening by the dragged hand: ${JSON.stringify(dragged)}`);
+    const effect = await page.evaluate(() => window.studio.lastResult.stalls.map((x) => `${x.source}: ${x.effect}`));
+    console.log(`the drag's answer: ${effect.join('; ')}`);
+    assert.ok(effect.some((e) => /^person: followed/.test(e)), 'the guide of the drag was followed, recorded as the person\'s');
+    await page.click('#view-fit');
+    await shot(page, '04b-reached-by-drag.png');
 
     // evaluation: the page shows the reply's RULA maximum
     await page.click('#evaluate');
@@ -231,6 +250,21 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     await page.waitForTimeout(300);
     await shot(page, '06-edited.png');
 
+    // the target through the page's own controls: click it (it is selected even behind a
+    // wall), type a new height in the position field, and the plan starts again by itself
+    const target = await page.evaluate(() => window.studio.project(window.studio.app.scene.targets[0].point));
+    await page.mouse.click(target.x, target.y);
+    await page.waitForFunction(() => /target/.test(document.getElementById('selected').textContent), null, { timeout: 10000 });
+    const z = Number(await page.inputValue('#pos-z'));
+    from = await page.evaluate(() => window.studio.logCount);
+    await page.fill('#pos-z', String(z + 3)); // cm, the file's unit
+    await page.press('#pos-z', 'Enter');
+    const retargeted = await outcomeAfter(page, from);
+    const sceneNow = await (await fetch(new URL('api/scene', server.url))).json();
+    assert.ok(Math.abs(sceneNow.targets[0].point[2] - (z + 3) / 100) < 1e-6, `the target moved to ${sceneNow.targets[0].point}`);
+    console.log(`plan after the target moved up 3 cm: ${JSON.stringify(retargeted)}`);
+    await shot(page, '06b-target-moved.png');
+
     // save (beside the opened copy, in SHOTS_DIR), and `manikin plan` of the saved file gives
     // the studio's plan
     const file = join(SHOTS, 'housing-male-p50-saved.yaml');
@@ -245,8 +279,8 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     const plan = spawnSync(BIN, ['plan', file, '--out', out], { encoding: 'utf8', timeout: 300000 });
     assert.ok([0, 3, 4].includes(plan.status), `manikin plan: exit ${plan.status}\n${plan.stdout}${plan.stderr}`);
     const result = JSON.parse(readFileSync(join(out, 'result.json'), 'utf8'));
-    assert.equal(result.status, after.status, `plan of the saved file: ${plan.stdout}`);
-    assert.equal(result.iterations, after.iterations, `plan of the saved file: ${plan.stdout}`);
+    assert.equal(result.status, retargeted.status, `plan of the saved file: ${plan.stdout}`);
+    assert.equal(result.iterations, retargeted.iterations, `plan of the saved file: ${plan.stdout}`);
     const errors = await page.$$eval('#messages li.error', (items) => items.map((li) => li.textContent));
     console.log(`the page's error messages: ${errors.length ? errors.join(' | ') : 'none'}`);
     assert.deepEqual(pageErrors, [], 'no uncaught errors in the page');

@@ -59,20 +59,25 @@ export class DesignPanel {
   /** A click in the scene (no mode): selects the obstacle under the pointer, or none. */
   click(event) {
     if (this.app.view.transform.axis) return; // on the gizmo
-    const hit = this.app.view.pickObstacle(event);
-    this.app.view.select(hit ? hit.name : null);
+    const target = this.app.view.pickTarget(event);
+    const hit = target ? null : this.app.view.pickObstacle(event);
+    this.app.view.select(target || (hit ? hit.name : null));
     this.showFields();
   }
 
   selected() {
     const name = this.app.view.selected;
-    return name ? this.app.view.obstacles.get(name) : null;
+    return name ? this.app.view.entry(name) : null;
   }
 
   showFields() {
     const o = this.selected();
     const fixed = o && o.data.editable === false;
-    $('selected').textContent = o ? `${o.data.name} (${o.data.kind}${fixed ? ', not editable' : ''})` : 'none (click an obstacle)';
+    const what = o?.data.name;
+    $('selected').textContent = o
+      ? (o.data.kind === 'target' ? `the target of task ${o.data.task + 1}${fixed ? ' (edit a task list in the file)' : ''}`
+        : `${what} (${o.data.kind}${fixed ? ', not editable' : ''})`)
+      : 'none (click an obstacle or the target)';
     $('obstacle-fields').hidden = !o || fixed;
     if (!o || fixed) return;
     const u = this.app.units;
@@ -90,6 +95,7 @@ export class DesignPanel {
     const o = this.selected();
     if (!o) return;
     const { mesh, data } = o;
+    if (data.kind === 'target') return this.send(o, { cmd: 'edit', target: mesh.position.toArray() });
     const edit = { cmd: 'edit', obstacle: data.name, position: mesh.position.toArray(), rotation: rotationRows(mesh.quaternion) };
     const scale = mesh.scale.toArray().map(Math.abs);
     if (data.kind === 'box') edit.size = data.size.map((s, i) => s * scale[i]);
@@ -102,6 +108,7 @@ export class DesignPanel {
     if (!o) return;
     const u = this.app.units;
     const read = (id) => u.fromLength(Number($(id).value));
+    if (o.data.kind === 'target') return this.send(o, { cmd: 'edit', target: AXES.map((a) => read(`pos-${a}`)) });
     const edit = { cmd: 'edit', obstacle: o.data.name, position: AXES.map((a) => read(`pos-${a}`)) };
     if (o.data.kind === 'box') edit.size = AXES.map((a) => read(`size-${a}`));
     if (o.data.kind === 'sphere') edit.radius = read('radius');
@@ -112,7 +119,11 @@ export class DesignPanel {
   async send(o, edit) {
     const reply = await this.app.command(edit);
     const { mesh, data } = o;
-    if (reply.ok) {
+    if (reply.ok && edit.target) {
+      data.point = edit.target;
+      const t = (this.app.scene.targets || []).find((x) => x.task === data.task);
+      if (t) t.point = edit.target;
+    } else if (reply.ok) {
       data.position = edit.position;
       if (edit.rotation) data.rotation = edit.rotation;
       if (edit.size) data.size = edit.size;

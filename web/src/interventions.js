@@ -115,6 +115,7 @@ export class InterventionsPanel {
   onSnapshot(s) {
     const waiting = s.state === 'stalled' || s.state === 'paused';
     $('interventions-controls').disabled = !waiting;
+    $('answers').textContent = s.answers ? `${s.answers} answer${s.answers > 1 ? 's' : ''} of the person applied` : '';
     if (!waiting && this.mode) this.setMode(null);
     if (!this.app.preview && s.posture) this.showPosture(s.posture);
     if (this.mode === 'drag' && !this.dragging) this.app.view.showHandle(this.app.hand);

@@ -255,6 +255,7 @@ export class View {
       this.obstacles.set(o.name, { mesh, data: o });
     }
     this.setTransparent(this.transparent);
+    this.targets = new Map(); // 'target:<task>' -> {mesh (the group), pick, data}
     for (const t of scene.targets || []) {
       const group = new THREE.Group();
       group.position.set(...t.point);
@@ -267,6 +268,9 @@ export class View {
       tag.position.set(0, 0, 0.03);
       group.add(tag);
       this.content.add(group);
+      // the one target of a scenario with a top-level `target` can be moved (web/API.md)
+      const key = `target:${t.task}`;
+      this.targets.set(key, { mesh: group, pick: tolerance, data: { ...t, kind: 'target', editable: !!scene.target_editable, name: key } });
     }
     const robotKey = JSON.stringify(scene.robot?.links);
     if (scene.robot && robotKey !== this.robotKey) {
@@ -278,7 +282,7 @@ export class View {
       this.scene.add(this.body.group);
       this.robotKey = robotKey;
     }
-    if (selected && this.obstacles.has(selected)) this.select(selected);
+    if (selected && this.entry(selected)) this.select(selected);
     this.invalidate();
   }
 
@@ -297,10 +301,11 @@ export class View {
     if (this.selected && this.obstacles.has(this.selected)) {
       this.obstacles.get(this.selected).mesh.material.color.setHex(OBSTACLE);
     }
-    this.selected = name && this.obstacles.has(name) ? name : null;
+    this.selected = name && this.entry(name) ? name : null;
     if (this.selected) {
-      const { mesh, data } = this.obstacles.get(this.selected);
-      mesh.material.color.setHex(SELECTED);
+      const { mesh, data } = this.entry(this.selected);
+      if (data.kind !== 'target') mesh.material.color.setHex(SELECTED);
+      if (data.kind === 'target') this.transform.setMode('translate'); // a point: it only moves
       if (data.editable !== false) this.transform.attach(mesh);
       else this.transform.detach();
     } else {
@@ -390,6 +395,21 @@ export class View {
     const meshes = [...this.obstacles.values()].map((o) => o.mesh);
     const hit = this.ray(event).intersectObjects(meshes, false)[0];
     return hit ? { name: hit.object.name, point: hit.point.toArray() } : null;
+  }
+
+  /** The target under the pointer (its tolerance sphere, at least 12 pixels wide): its key or null. */
+  pickTarget(event) {
+    for (const [key, t] of this.targets || []) {
+      const c = this.project(t.mesh.position.toArray());
+      if (Math.hypot(event.clientX - c.x, event.clientY - c.y) <= 12) return key;
+      if (this.ray(event).intersectObject(t.pick, false).length) return key;
+    }
+    return null;
+  }
+
+  /** An obstacle's or a target's entry ({mesh, data}) by its selection key. */
+  entry(name) {
+    return this.obstacles.get(name) || this.targets?.get(name) || null;
   }
 
   /** Whether the pointer is on the drag handle (or within 20 pixels of its centre). */
