@@ -715,12 +715,9 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       members = {"female P5", "female P50", "female P95", "male P5", "male P50", "male P95"};
     }
     if (!sc->manikin) throw InputError("the robot is not the manikin: there is no population to try");
-    Scenario with = *sc;
-    {
-      std::lock_guard<std::mutex> lk(s.m);
-      with.interventions.insert(with.interventions.end(), s.person.begin(), s.person.end());
-      with.scene = sc->scene;
-    }
+    // Each member with the scenario's own planner and script, then the automatic escape: the
+    // person's answers were given to this member's body and are not carried over.
+    const Scenario& with = *sc;
     std::shared_ptr<const SceneGeometry> scene;
     {
       std::lock_guard<std::mutex> lk(s.m);

@@ -281,6 +281,15 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     const result = JSON.parse(readFileSync(join(out, 'result.json'), 'utf8'));
     assert.equal(result.status, retargeted.status, `plan of the saved file: ${plan.stdout}`);
     assert.equal(result.iterations, retargeted.iterations, `plan of the saved file: ${plan.stdout}`);
+    // who still reaches: the population of the edited design, then another member in the picker
+    await page.click('#population');
+    await page.waitForFunction(() => document.querySelectorAll('#population-table tbody tr').length === 6, null, { timeout: 120000 });
+    const rows = await page.$$eval('#population-table tbody tr', (trs) => trs.map((tr) => tr.textContent));
+    console.log(`population: ${rows.join(' | ')}`);
+    await page.fill('#member', 'female stature 1.55 m weight 55 kg');
+    await page.press('#member', 'Enter');
+    await page.waitForFunction(() => window.studio.app.scene?.member === 'female stature 1.55 m weight 55 kg', null, { timeout: 30000 });
+    await shot(page, '09-population.png');
     const errors = await page.$$eval('#messages li.error', (items) => items.map((li) => li.textContent));
     console.log(`the page's error messages: ${errors.length ? errors.join(' | ') : 'none'}`);
     assert.deepEqual(pageErrors, [], 'no uncaught errors in the page');

@@ -34,6 +34,21 @@ async function getJson(path) {
 export const getScene = () => getJson('/api/scene');
 export const getState = () => getJson('/api/state');
 
+let socket = null; // the open event socket, also used for the quick queries (socketCommand)
+let nextId = 1;
+const waiting = new Map(); // id -> resolve
+
+/** A command over the event socket when it is open (no HTTP request per call: the hand drag's
+ *  `ik` and the sliders' `pose` come many times a second), else by POST. Same reply shape. */
+export function socketCommand(obj) {
+  if (!socket || socket.readyState !== WebSocket.OPEN) return command(obj);
+  const id = nextId++;
+  return new Promise((resolve) => {
+    waiting.set(id, resolve);
+    socket.send(JSON.stringify({ ...obj, id }));
+  });
+}
+
 /** Follows the server's events over the WebSocket /api/ws (web/API.md): each message is
  *  {type, seq, data}; handlers is {snapshot(data), stall(data), result(data), scene(data),
  *  population(data), message(data), open(), error(text)}. The first message after connecting is
@@ -41,7 +56,7 @@ export const getState = () => getJson('/api/state');
 export function subscribe(handlers) {
   const url = `${location.origin.replace(/^http/, 'ws')}/api/ws`;
   const connect = () => {
-    const socket = new WebSocket(url);
+    socket = new WebSocket(url);
     socket.onopen = () => handlers.open?.();
     socket.onmessage = (event) => {
       let message;
@@ -51,12 +66,19 @@ export function subscribe(handlers) {
         handlers.error?.('an unreadable event');
         return;
       }
-      if (message.type === 'reply') return;
+      if (message.type === 'reply') {
+        const resolve = waiting.get(message.id);
+        waiting.delete(message.id);
+        resolve?.(message.data ?? { ok: false, error: 'an empty reply' });
+        return;
+      }
       const data = message.data ?? {};
       if (data.seq == null && message.seq != null) data.seq = message.seq; // the envelope's order
       handlers[message.type]?.(data);
     };
     socket.onclose = () => {
+      for (const resolve of waiting.values()) resolve({ ok: false, error: 'the connection closed' });
+      waiting.clear();
       handlers.error?.('event stream interrupted (reconnecting)');
       setTimeout(connect, 1000);
     };
@@ -64,8 +86,8 @@ export function subscribe(handlers) {
   connect();
 }
 
-/** Sends at most one request at a time and, while one is in flight, keeps only the latest
- *  request asked for (the joint sliders' `pose` and the hand drag's `ik`).
+/** Sends at most one request at a time (over the event socket) and, while one is in flight,
+ *  keeps only the latest request asked for (the joint sliders' `pose` and the hand drag's `ik`).
  *  onReply(reply, tag, ms) gets each answer with the tag given to send() and its round trip. */
 export class LatestOnly {
   constructor(onReply) {
@@ -81,7 +103,7 @@ export class LatestOnly {
     }
     this.busy = true;
     const sent = performance.now();
-    command(obj).then((reply) => {
+    socketCommand(obj).then((reply) => {
       this.busy = false;
       this.onReply(reply, tag, performance.now() - sent);
       if (this.pending) {

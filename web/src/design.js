@@ -35,7 +35,8 @@ export class DesignPanel {
       if (reply.ok) this.showPopulation(reply);
     };
     $('member').onchange = async () => {
-      const reply = await app.command({ cmd: 'member', member: $('member').value });
+      if (!$('member').value.trim() || $('member').value === app.scene?.member) return;
+      const reply = await app.command({ cmd: 'member', member: $('member').value.trim() });
       if (reply.ok) app.reloadScene();
       else this.showMembers(app.scene);
     };
@@ -49,11 +50,13 @@ export class DesignPanel {
   }
 
   showMembers(scene) {
-    const select = $('member');
-    const names = [...new Set([scene.member, ...(scene.members || [])].filter(Boolean))];
-    select.textContent = '';
-    for (const name of names) select.add(new Option(name, name, false, name === scene.member));
-    select.disabled = !scene.member; // a robot, not a manikin
+    // any member description the server takes; the list offers the percentiles
+    const input = $('member');
+    const list = $('member-list');
+    list.textContent = '';
+    for (const name of scene.members || []) list.appendChild(new Option(name, name));
+    input.value = scene.member || '';
+    input.disabled = !scene.member; // a robot, not a manikin
   }
 
   /** A click in the scene (no mode): selects the obstacle under the pointer, or none. */
