@@ -1,6 +1,7 @@
-// The studio's cost to the planner: each example planned by plan_scenario alone and by a
-// StudioSession (its observer building and publishing snapshots), to the first stall or the
-// end, median of 5; and the snapshots per second the pages receive meanwhile.
+// The studio's cost to the planner: each example planned by plan_scenario alone (on a thread
+// of its own, as the studio's planner is), with an empty observer, and by a StudioSession (its
+// observer building and publishing snapshots, its caller following the events), to the first
+// stall or the end, median of 11 (interleaved); and the snapshots per second the pages receive meanwhile.
 // Target (issue 10): 30 snapshots a second or more, the planner slowed by at most 10 %.
 //   build/bin/bench_studio [examples...]
 #include "manikin/scenario_file.hpp"
@@ -8,6 +9,7 @@
 #include "manikin/study.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -43,37 +45,66 @@ int main(int argc, char** argv) {
     for (const char* f : {"bench/studio/long-reach-male-p50.yaml", "examples/office/mouse-female-p5.yaml",
                           "examples/maintenance/housing-male-p50.yaml"})
       files.push_back(std::string(MANIKIN_SOURCE_DIR) + "/" + f);
-  std::printf("| example | iterations | plan_scenario, ms | studio, ms | slower by | events/s |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|\n");
+  std::printf("| example | iterations | plan_scenario, ms | with an empty observer, ms | studio: SOO's own time, ms | studio: run command to result, ms | slower by | events/s |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& file : files) {
     const Scenario s = load_scenario(file);
     const auto world = make_world(s, nullptr);
-    std::vector<double> plain, studio, rate;
+    std::vector<double> plain, observed, studio, inside, rate;
     int iterations = 0;
-    for (int rep = 0; rep < 5; ++rep) {
+    for (int rep = 0; rep < 11; ++rep) {
       Decline decline;
       RunOptions o;
       o.advisor = &decline;
       Scenario without = s;
       if (without.planner == "soo-auto") without.planner = "soo";  // the studio asks the person first
-      const auto t0 = Clock::now();
-      const PlanResult r = plan_scenario(without, *world, o);
-      plain.push_back(ms_since(t0));
+      // Each plan on a thread of its own, as the studio's is (the caller waits in join).
+      PlanResult r;
+      std::thread([&] {
+        const auto t0 = Clock::now();
+        r = plan_scenario(without, *world, o);
+        plain.push_back(ms_since(t0));
+      }).join();
       iterations = r.iterations;
+      // The observer's own cost: a snapshot per iteration handed to an empty callback.
+      long long seen = 0;
+      o.observer = [&seen](size_t, const SooSnapshot& snap) { seen += snap.iteration; };
+      std::thread([&] {
+        const auto t2 = Clock::now();
+        (void)plan_scenario(without, *world, o);
+        observed.push_back(ms_since(t2));
+      }).join();
+      o.observer = nullptr;
 
       StudioSession session(file);
       const long long first = session.last_event();
       const auto t1 = Clock::now();
       session.command({{"cmd", "run"}});
-      session.wait_idle(600.0);  // until the run ends or waits at a stall
+      // Until the run ends or waits at a stall, following the events as the server's hub does
+      // (woken by each one, about 60 a second), not by polling.
+      for (long long last = first;;) {
+        const std::vector<StudioEvent> events = session.events_after(last, 1.0);
+        if (!events.empty()) last = events.back().seq;
+        bool over = false;
+        for (const StudioEvent& e : events) over = over || e.type == "result" || e.type == "stall";
+        if (over) break;
+      }
       const double ms = ms_since(t1);
       studio.push_back(ms);
+      // The planner's own time in the studio (the run's elapsed_ms), without the thread's start
+      // and the wait for it.
+      for (const StudioEvent& e : session.events_after(first, 0.0))
+        if (e.type == "result") inside.push_back(nlohmann::json::parse(e.data)["elapsed_ms"].get<double>());
       // Events published meanwhile (all but a stall event or two are snapshots).
       rate.push_back(static_cast<double>(session.last_event() - first) / (ms / 1000.0));
     }
+    // Slower by: from the run command to the result (or the stall) against the whole
+    // plan_scenario, the conservative comparison (the studio also builds the page's frames).
     const double a = median(plain), b = median(studio);
-    std::printf("| %s | %d | %.1f | %.1f | %+.1f %% | %.0f |\n", std::filesystem::path(file).filename().c_str(), iterations, a,
-                b, 100.0 * (b - a) / a, median(rate));
+    char planning[32] = "- (stalls)";
+    if (!inside.empty()) std::snprintf(planning, sizeof planning, "%.1f", median(inside));
+    std::printf("| %s | %d | %.1f | %.1f | %s | %.1f | %+.1f %% | %.0f |\n", std::filesystem::path(file).filename().c_str(),
+                iterations, a, median(observed), planning, b, 100.0 * (b - a) / a, median(rate));
   }
   return 0;
 }

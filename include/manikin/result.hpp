@@ -10,6 +10,8 @@
 namespace manikin {
 
 nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result);
+// result.json's `stalls`: per stall and answer, what happened (the studio sends these alone).
+nlohmann::json stalls_to_json(const PlanResult& result);
 // JSON text for a person and a program: one key per line, short lists of numbers (postures,
 // points) on one line, longer lists one item per line.
 std::string format_json(const nlohmann::json& j);

@@ -43,6 +43,9 @@ class StudioSession {
 
   nlohmann::json scene_json() const;     // GET /api/scene
   nlohmann::json state_json() const;     // GET /api/state: the latest snapshot
+  // GET /api/result: result.json of the last finished plan (as `manikin plan` writes it).
+  // Throws InputError when none has finished.
+  nlohmann::json result_json() const;
 
   // Events newer than `after` (sequence numbers from 1), waiting up to `timeout_s` for one.
   // A reader that fell behind the kept events gets the latest snapshot and a scene event first.

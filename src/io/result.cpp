@@ -46,6 +46,23 @@ std::vector<Vec3> end_effector_trace(const Scenario& scenario, const PlanResult&
 
 }  // namespace
 
+nlohmann::json stalls_to_json(const PlanResult& result) {
+  nlohmann::json stalls = nlohmann::json::array();
+  for (const StallRecord& s : result.stalls) {
+    stalls.push_back({{"iteration", s.iteration},
+                      {"kind", to_string(s.kind)},
+                      {"posture", to_json(s.posture)},
+                      {"distance", s.distance},
+                      {"repeat_of", s.repeat_of >= 0 ? nlohmann::json(s.repeat_of) : nlohmann::json(nullptr)},
+                      {"step", s.step},
+                      {"intervention", to_string(s.intervention)},
+                      {"source", s.source},
+                      {"effect", s.effect},
+                      {"applied", s.applied}});
+  }
+  return stalls;
+}
+
 nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result) {
   const KinematicModel& model = scenario.robot.model;
   nlohmann::json j;
@@ -90,20 +107,7 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
     j["balance"] = {{"com_start", to_json(start.com)}, {"com_end", to_json(end.com)},
                     {"margin_start", start.margin}, {"margin_end", end.margin}, {"over_feet", end.over_feet()}};
   }
-  nlohmann::json stalls = nlohmann::json::array();
-  for (const StallRecord& s : result.stalls) {
-    stalls.push_back({{"iteration", s.iteration},
-                      {"kind", to_string(s.kind)},
-                      {"posture", to_json(s.posture)},
-                      {"distance", s.distance},
-                      {"repeat_of", s.repeat_of >= 0 ? nlohmann::json(s.repeat_of) : nlohmann::json(nullptr)},
-                      {"step", s.step},
-                      {"intervention", to_string(s.intervention)},
-                      {"source", s.source},
-                      {"effect", s.effect},
-                      {"applied", s.applied}});
-  }
-  j["stalls"] = stalls;
+  j["stalls"] = stalls_to_json(result);
   nlohmann::json path = nlohmann::json::array();
   for (const VecX& q : result.path) path.push_back(to_json(q));
   j["path"] = path;

@@ -179,6 +179,7 @@ struct StudioServer::Impl {
       if (req.method() == http::verb::get || req.method() == http::verb::head) {
         if (path == "/api/scene") return reply(req, http::status::ok, session.scene_json().dump(), "application/json");
         if (path == "/api/state") return reply(req, http::status::ok, session.state_json().dump(), "application/json");
+        if (path == "/api/result") return reply(req, http::status::ok, session.result_json().dump(), "application/json");
         if (path.rfind("/files/", 0) == 0) return serve_file(req, path.substr(7));
         auto it = assets.find(path == "/" ? "/index.html" : path);
         if (it != assets.end()) return reply(req, http::status::ok, it->second.body, it->second.type);

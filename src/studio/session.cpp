@@ -128,6 +128,8 @@ struct StudioSession::Impl {
   json stall;                                      // the pending stall
   json result;                                     // the last finished plan (null: none)
   std::vector<VecX> frame_postures;                // the postures of its frames
+  std::shared_ptr<const PlanResult> last_plan;     // ... in full, with its scenario (GET /api/result)
+  std::shared_ptr<const Scenario> last_plan_scenario;
   Clock::time_point last_publish{};
   std::thread worker;
   std::atomic<bool> cancel{false};
@@ -379,6 +381,8 @@ struct StudioSession::Impl {
     waiting = false;
     result = out;
     frame_postures = std::move(postures);
+    last_plan = std::make_shared<const PlanResult>(r);
+    last_plan_scenario = std::make_shared<const Scenario>(s);
     KinematicData k2(w->kinematics());
     const PlanProblem p = make_problem(s, *w, first_reach_task(s));
     const VecX& q = r.path.empty() ? s.start : r.path.back();
@@ -399,8 +403,8 @@ struct StudioSession::Impl {
     out["iterations"] = r.iterations;
     out["final_distance"] = r.final_distance;
     out["collision_free"] = r.collision_free;
-    out["result"] = result_to_json(s, r);
-    out["stalls"] = out["result"]["stalls"];
+    out["elapsed_ms"] = r.elapsed_ms;
+    out["stalls"] = stalls_to_json(r);  // result.json in full: GET /api/result
     json answers = json::array();
     for (const std::string& y : person_yaml) answers.push_back(y);
     out["interventions"] = answers;
@@ -508,6 +512,18 @@ bool StudioSession::wait_idle(double timeout_s) const {
     std::this_thread::sleep_for(std::chrono::microseconds(500));
   }
   return false;
+}
+
+nlohmann::json StudioSession::result_json() const {
+  std::shared_ptr<const PlanResult> r;
+  std::shared_ptr<const Scenario> s;
+  {
+    std::lock_guard<std::mutex> lk(impl_->m);
+    r = impl_->last_plan;
+    s = impl_->last_plan_scenario;
+  }
+  if (!r) throw InputError("no plan has finished yet");
+  return result_to_json(*s, *r);
 }
 
 nlohmann::json StudioSession::state_json() const {
@@ -825,6 +841,7 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       s.queued.clear();
       s.result = nullptr;
       s.frame_postures.clear();
+      s.last_plan.reset();
       s.state = "idle";
     }
     s.publish_start();

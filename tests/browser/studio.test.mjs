@@ -146,9 +146,7 @@ test('the studio: stall, via-points, reach, drag, evaluate, edit, save', { skip:
     assert.equal(stalled.status, 'stalled', 'SOO alone stalls in this scene');
     await page.waitForFunction(() => window.studio.lastSnapshot?.state === 'stalled');
     await shot(page, '02-stalled.png');
-    // the rate over the run's 'running' snapshots (0 when the run was over before a second one)
-    measure('snapshots_per_second', await page.evaluate(() => window.studio.snapshotsPerSecond), '/s');
-    measure('run_snapshots', await page.evaluate(() => window.studio.runSnapshots), '');
+    // (this run is over in 2 ms: the streaming rate is measured on a long run, below)
     const reason = await page.textContent('#stall-reason');
     assert.match(reason, /Stalled/, 'the stall reason is shown');
 
