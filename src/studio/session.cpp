@@ -133,6 +133,9 @@ struct StudioSession::Impl {
   Clock::time_point last_publish{};
   std::thread worker;
   std::atomic<bool> cancel{false};
+  // The eyes' frame when a task is a look (their pose follows the links' in every `poses`,
+  // for the line of sight); -1: none. Set when a document is adopted.
+  std::atomic<int> eye_frame{-1};
   std::mutex command_mutex;
 
   // ---- events; guarded by em ----
@@ -180,6 +183,13 @@ struct StudioSession::Impl {
       result = nullptr;
       state = "idle";
     }
+    int eyes = -1;
+    for (const Task& t : scenario->tasks)
+      if (t.kind == Task::Kind::look) {
+        eyes = goal_frame(scenario->robot.model, t.goal.frame);
+        break;
+      }
+    eye_frame = eyes;
     publish("scene", {{"name", scenario->name}});
     publish_start();
   }
@@ -190,6 +200,8 @@ struct StudioSession::Impl {
     forward_kinematics(w.kinematics(), kin, q);
     json poses = json::array();
     for (const LinkShape& l : w.robot().links) push_pose(poses, kin.frames[static_cast<size_t>(l.frame)]);
+    const int eyes = eye_frame;
+    if (eyes >= 0 && eyes < static_cast<int>(kin.frames.size())) push_pose(poses, kin.frames[static_cast<size_t>(eyes)]);
     return poses;
   }
   json colliding_of(const CollisionModel& w, const VecX& q) const {
@@ -394,7 +406,7 @@ struct StudioSession::Impl {
     publish_snapshot_locked();
   }
 
-  // The finished plan for the page: result.json's content, the person's answers and the
+  // The finished plan for the page: its summary and stalls, the person's answers and the
   // motion as frames timed at the evaluation's hand speed.
   json result_json(const Scenario& s, const CollisionModel& w, const PlanResult& r, std::vector<VecX>& postures) const {
     json out;
@@ -639,7 +651,10 @@ nlohmann::json StudioSession::scene_json() const {
                      {"part", s.manikin ? link_part(l.name) : "link"}});
   }
   const std::vector<int> active = s.tasks.front().active_dofs.empty() ? s.soo.active_dofs : s.tasks.front().active_dofs;
-  j["robot"] = {{"name", w->robot().name}, {"dof", km.num_dof()}, {"joints", joints}, {"links", links}, {"active", active}};
+  j["robot"] = {{"name", w->robot().name}, {"dof", km.num_dof()}, {"joints", joints}, {"links", links}, {"active", active},
+                // the index in `poses` of the eyes' frame (gaze along its x axis), or null
+                {"eyes", impl_->eye_frame >= 0 ? json(w->robot().links.size()) : json(nullptr)}};
+  j["cones"] = {{"optimal", s.evaluation.optimal_cone}, {"acceptable", s.evaluation.acceptable_cone}};
   j["start"] = vecx(s.start);
   return j;
 }

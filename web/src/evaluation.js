@@ -81,6 +81,13 @@ export class EvaluationPanel {
     $('eval-status').textContent = m.status ?? '–';
     $('rula-max').textContent = m.rula?.max_grand ?? '–';
     $('min-force').textContent = pct(m.fatigue?.min_remaining_force_percent);
+    // accessibility of each reach: distinct solutions and the population share (evaluation.md)
+    const access = (m.tasks || []).filter((t) => t.accessibility).map((t) => {
+      const a = t.accessibility;
+      return `${t.name}: ${a.distinct} distinct of ${a.reached}/${a.solutions} reaching strategies, ` +
+        `population ${pct(100 * (a.population_share ?? NaN))}`;
+    });
+    $('accessibility').textContent = access.length ? access.join('; ') : '–';
     const taskVisibility = (m.tasks || []).map((t) => t.visibility).find(Boolean);
     $('visibility').textContent = visibilityText(m.visibility?.acceptable_percent != null ? m.visibility : taskVisibility);
     $('visibility').title = 'acceptable / optimal share of the component seen';

@@ -115,6 +115,8 @@ class App {
   draw(d) {
     if (!this.view.body) return;
     this.view.body.setPoses(d.poses);
+    const eyes = this.scene?.robot?.eyes;
+    if (eyes != null) this.view.setSight(d.poses?.[eyes], this.scene.targets, this.scene.cones?.acceptable);
     this.view.body.setColliding(d.colliding);
     if (d.hand) this.hand = d.hand.slice();
     if (d.posture) this.posture = d.posture.slice();

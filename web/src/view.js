@@ -101,6 +101,10 @@ export class View {
     this.overlay.add(this.stallMarker);
     this.viaGroup = new THREE.Group();
     this.overlay.add(this.viaGroup);
+    // the line of sight to each look target and the acceptable visibility cone around the gaze
+    this.sight = new THREE.Group();
+    this.sight.visible = false;
+    this.overlay.add(this.sight);
     this.handle = new THREE.Mesh(new THREE.SphereGeometry(0.03, 20, 14),
       new THREE.MeshBasicMaterial({ color: 0xffc400, transparent: true, opacity: 0.55, depthTest: false }));
     this.handle.renderOrder = 10;
@@ -311,6 +315,36 @@ export class View {
     } else {
       this.transform.detach();
     }
+    this.invalidate();
+  }
+
+  /** The eyes' pose (12 numbers: position, rotation row by row; the gaze is its x axis):
+   *  a line to each look target and the acceptable cone (half-angle in rad) along the gaze,
+   *  as long as the farthest target. Hidden without eyes or look targets. */
+  setSight(pose, targets, halfAngle) {
+    for (const child of [...this.sight.children]) {
+      this.sight.remove(child);
+      disposeTree(child);
+    }
+    const looks = (targets || []).filter((t) => t.kind === 'look');
+    this.sight.visible = !!pose && looks.length > 0;
+    if (!this.sight.visible) return;
+    const eyes = new THREE.Vector3(pose[0], pose[1], pose[2]);
+    const gaze = new THREE.Vector3(pose[3], pose[6], pose[9]).normalize();
+    let reach = 0.3;
+    for (const t of looks) {
+      const p = new THREE.Vector3(...t.point);
+      reach = Math.max(reach, p.distanceTo(eyes));
+      this.sight.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints([eyes, p]),
+        new THREE.LineDashedMaterial({ color: 0x8e24aa, dashSize: 0.02, gapSize: 0.01 })).computeLineDistances());
+    }
+    const radius = Math.tan(halfAngle || 0.5236) * reach;
+    const cone = new THREE.Mesh(new THREE.ConeGeometry(radius, reach, 32, 1, true),
+      new THREE.MeshBasicMaterial({ color: 0x8e24aa, transparent: true, opacity: 0.12, depthWrite: false, side: THREE.DoubleSide }));
+    // ConeGeometry points along +y with its apex at +reach/2: turn +y to -gaze, apex on the eyes
+    cone.quaternion.setFromUnitVectors(new THREE.Vector3(0, -1, 0), gaze);
+    cone.position.copy(eyes).addScaledVector(gaze, reach / 2);
+    this.sight.add(cone);
     this.invalidate();
   }
 
