@@ -288,6 +288,15 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
 std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
                                        int max_attempts = 400, const std::vector<int>& active_dofs = {});
 
+// A posture that meets the goal's target, moved toward comfort without leaving it: up to
+// `max_steps` steps down the gradient of the discomfort (problem.comfort) projected into the
+// null space of `frame`'s Jacobian (damped), each followed by IK to remove the drift, kept only
+// while the discomfort falls and IK holds the target. Over the joints `dofs`; `q` must be on
+// the target. The escape's goal postures (24 steps) and the studio's hand drag (a few steps a
+// pointer move) use it.
+VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q,
+                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps);
+
 // Fills end_effector, final_distance, collision_free for a result whose path is set.
 void finish_result(const PlanProblem& problem, PlanResult& result);
 

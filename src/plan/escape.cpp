@@ -378,12 +378,11 @@ double distance_to_target(const PlanProblem& problem, KinematicData& kin, const 
   return (kin.frames[goal_frame(model, problem.goal.frame)].p - problem.goal.target).norm();
 }
 
-// A goal posture moved toward comfort without leaving the target: steps down the gradient of
-// the discomfort D (comfort.hpp) projected into the null space of the goal frame's Jacobian
-// (damped), each followed by IK to remove the drift, kept only while D falls and IK holds the
-// goal. Over the joints `dofs`; `q` converged on the goal.
+}  // namespace
+
+// The goal posture toward comfort (plan.hpp).
 VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q_in,
-                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation) {
+                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps) {
   const KinematicModel& model = problem.world->kinematics();
   const ComfortModel& comfort = problem.comfort;
   const int k = static_cast<int>(dofs.size());
@@ -394,7 +393,7 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
   MatX Ja(rows, k);
   VecX g(k);
   double alpha = 0.15;  // rad: the largest joint change of one null-space step
-  for (int it = 0; it < 24 && alpha > 1e-3; ++it) {
+  for (int it = 0; it < max_steps && alpha > 1e-3; ++it) {
     // Gradient of D over the active joints (central differences of each joint's own term).
     for (int c = 0; c < k; ++c) {
       const int d = dofs[c];
@@ -430,7 +429,6 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
   return q;
 }
 
-}  // namespace
 
 // ---- goal postures -----------------------------------------------------------------------
 
@@ -497,7 +495,7 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
       // The solution moved toward comfort; when that lands on a goal already found (refining
       // draws solutions together), the solution as IK found it, so that the goals stay as
       // varied as without comfort (RRT-Connect needs goals in different places).
-      const VecX refined = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation);
+      const VecX refined = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation, 24);
       if (!near_any(out, refined, kDuplicateTolerance) && !in_collision(world, cd, refined)) r.q = refined;
     }
     if (problem.goal.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)

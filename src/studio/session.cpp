@@ -724,6 +724,17 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       opt.tolerance = 1e-3;
       const IkResult ik = solve_ik(km, kin, frame, point, seed, opt, nullptr, active.empty() ? nullptr : &active);
       q = ik.q;
+      if (ik.converged) {
+        // A posture a person would take: a few steps toward comfort in the null space of the
+        // hand (the arm before the trunk); over a drag they add up from move to move.
+        PlanProblem toward = p;
+        toward.goal.target = point;
+        toward.comfort = scenario_comfort(*sc);
+        std::vector<int> dofs = active;
+        if (dofs.empty())
+          for (int k = 0; k < km.num_dof(); ++k) dofs.push_back(k);
+        q = comfort_refined(toward, kin, frame, q, dofs, opt, nullptr, 4);
+      }
       reply["error"] = ik.error;
       reply["converged"] = ik.converged;
     }

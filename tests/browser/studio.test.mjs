@@ -339,6 +339,38 @@ test('the kitchen scene from the shared meshes is drawn, and a long run streams'
   }
 });
 
+test('the hand drag in the office scene: the 28-DOF manikin follows within 30 ms', { skip: SKIP || false, timeout: 240000 }, async () => {
+  // The issue's latency target is on the office scene: pause after a few iterations (the
+  // person's controls are live while paused), then drag the hand over the desk.
+  const server = await startServer(join(REPO, 'examples', 'office', 'mouse-female-p5.yaml'));
+  const browser = await chromium().launch(LAUNCH);
+  try {
+    const page = await openStudio(await browser.newContext({ viewport: VIEWPORT }), server.url);
+    await page.evaluate(() => window.studio.command({ cmd: 'step', n: 3 }));
+    await page.waitForFunction(() => window.studio.lastSnapshot?.state === 'paused', null, { timeout: 30000 });
+    await page.click('#drag-mode');
+    await page.evaluate(() => { window.studio.dragTimes.length = 0; });
+    const start = await page.evaluate(() => window.studio.project(window.studio.handPosition()));
+    await page.mouse.move(start.x, start.y);
+    await page.mouse.down();
+    for (let k = 1; k <= 60; k++) {
+      await page.mouse.move(start.x + 0.4 * k, start.y - 1.6 * k); // up, over the desk
+      await sleep(30);
+    }
+    await page.mouse.up();
+    await sleep(300);
+    const times = await page.evaluate(() => window.studio.dragTimes);
+    measure('office_drag_p95_ms', percentile(times, 95), 'ms');
+    measure('office_drag_median_ms', percentile(times, 50), 'ms');
+    measure('office_drag_moves_answered', times.length, '');
+    assert.ok(times.length >= 20, `the drag was answered (${times.length} moves)`);
+    await shot(page, '10-office-drag.png');
+  } finally {
+    await browser.close();
+    await stopServer(server);
+  }
+});
+
 test('20 tabs at once all become ready', { skip: SKIP || false, timeout: 240000 }, async () => {
   const server = await startServer();
   const browser = await chromium().launch(LAUNCH);

@@ -48,6 +48,12 @@ class App {
 
   /** A person's intervention for the pending stall; the reply or the next snapshot counts it. */
   async queue(obj) {
+    // While merely paused the sliders and the drag preview postures (with their collisions);
+    // the planner takes answers at a stall only (docs/studio.md).
+    if (this.snapshot?.state !== 'stalled') {
+      this.message('info', `${obj.cmd}: previewed only; the planner takes answers at a stall (Step or Run until it stalls)`);
+      return { ok: false, error: 'not at a stall' };
+    }
     const reply = await this.command(obj);
     if (reply.ok && Number.isFinite(reply.queued)) $('queued').textContent = reply.queued;
     if (reply.ok) this.message('info', `queued ${obj.cmd}`);
