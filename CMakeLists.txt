@@ -72,6 +72,8 @@ function(manikin_layer name folder)
 endfunction()
 
 manikin_layer(manikin_kinematics kinematics)
+# Motion capture files (C3D, TRC, BVH), read by hand: no packaged library (mocap.hpp).
+manikin_layer(manikin_mocap mocap)
 manikin_layer(manikin_body body PUBLIC manikin_kinematics)
 manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
 manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
@@ -88,7 +90,7 @@ manikin_layer(manikin_studio studio PUBLIC manikin_io PRIVATE Boost::headers)
 
 # Everything, for the apps, tests, benchmarks and tools.
 add_library(manikin INTERFACE)
-target_link_libraries(manikin INTERFACE manikin_studio)
+target_link_libraries(manikin INTERFACE manikin_studio manikin_mocap)
 
 # The studio's page (web/): three.js bundled by esbuild into build/web, which the binary
 # serves. npm ci (make deps) puts the pinned packages of web/package-lock.json in web/node_modules.

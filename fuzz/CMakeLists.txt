@@ -9,4 +9,15 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_compile_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
   target_link_options(fuzz_scenario PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_scenario PRIVATE manikin)
+  # The C3D reader, the same way (seed it with real C3D files: fuzz_c3d.cpp).
+  add_executable(fuzz_c3d fuzz_c3d.cpp ${CMAKE_SOURCE_DIR}/src/mocap/c3d.cpp)
+  target_compile_options(fuzz_c3d PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_c3d PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_c3d PRIVATE manikin)
+  # The text motion-capture readers (TRC, BVH): the first byte picks the reader.
+  #   build-fuzz/fuzz/fuzz_mocap_text -max_len=8192 -max_total_time=180 CORPUS
+  add_executable(fuzz_mocap_text fuzz_mocap_text.cpp ${CMAKE_SOURCE_DIR}/src/mocap/trc.cpp ${CMAKE_SOURCE_DIR}/src/mocap/bvh.cpp)
+  target_compile_options(fuzz_mocap_text PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_mocap_text PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_mocap_text PRIVATE manikin)
 endif()

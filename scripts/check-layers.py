@@ -18,6 +18,7 @@ LAYERS = {
     "body": (2, ["robot.hpp", "anthropometry.hpp", "manikin.hpp"], "body"),
     "scene": (2, ["scene.hpp", "mesh_file.hpp"], "scene"),
     "collision": (3, ["collision.hpp"], "collision"),
+    "mocap": (3, ["mocap.hpp"], "mocap"),
     "plan": (4, ["goal.hpp", "plan.hpp", "path.hpp", "advisor.hpp"], "plan"),
     "physics": (5, ["physics.hpp"], "physics"),
     "ergo": (5, ["fatigue.hpp", "strength.hpp", "rula.hpp", "visibility.hpp"], "ergo"),
