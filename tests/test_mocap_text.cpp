@@ -20,6 +20,17 @@ const std::string kData = std::string(MANIKIN_SOURCE_DIR) + "/../shared/data/moc
 
 double distance(const MarkerTrajectory& t, size_t f, int a, int b) { return (t.at(f, a) - t.at(f, b)).norm(); }
 
+// The message a parser gives for a text, or "(accepted)".
+template <class Parse>
+std::string error_of(Parse parse, const std::string& text, const std::string& file) {
+  try {
+    (void)parse(text, file);
+  } catch (const InputError& e) {
+    return std::string(e.what());
+  }
+  return "(accepted)";
+}
+
 }  // namespace
 
 TEST(Trc, ReadsOpenSimsArmRecordingInMetres) {
@@ -84,14 +95,7 @@ TEST(Trc, MalformedFilesAreLocatedErrors) {
   EXPECT_NEAR(t.at(0, 1).z(), 0.006, 1e-15);
   EXPECT_TRUE(std::isnan(t.at(1, 1).x()));  // a gap, not a zero
   EXPECT_TRUE(t.at(1, 0).allFinite());
-  auto error = [](const std::string& text) {
-    try {
-      (void)parse_trc(text, "bad.trc");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
+  auto error = [](const std::string& text) { return error_of(parse_trc, text, "bad.trc"); };
   EXPECT_NE(error("").find("bad.trc"), std::string::npos);
   std::string units = good;
   units.replace(units.find("mm"), 2, "furlong");
@@ -170,14 +174,7 @@ TEST(Bvh, MalformedFilesAreLocatedErrors) {
       "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n"
       " End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 2\nFrame Time: 0.5\n1 2 3\n4 5 6\n";
   ASSERT_EQ(parse_bvh(good, "g.bvh").frame_count(), 2u);
-  auto error = [](const std::string& text) {
-    try {
-      (void)parse_bvh(text, "bad.bvh");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
+  auto error = [](const std::string& text) { return error_of(parse_bvh, text, "bad.bvh"); };
   std::string channel = good;
   channel.replace(channel.find("Yposition"), 9, "Wposition");
   EXPECT_NE(error(channel).find("bad.bvh:5"), std::string::npos) << error(channel);

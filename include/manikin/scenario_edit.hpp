@@ -32,6 +32,10 @@ std::optional<std::string> obstacle_not_editable(const Scenario& scenario, const
 // to 0.001 of its angle unit.
 std::string edit_obstacle_yaml(const std::string& text, const Scenario& scenario, const ObstacleEdit& edit);
 
+// Whether the text states one top-level `target` (which edit_target_yaml can move); false for
+// a task list and for text that is not a YAML map.
+bool has_single_target(const std::string& text);
+
 // The text with the scenario's single target (the top-level `target`) moved to `point` (m).
 // Throws InputError when the scenario states its tasks with `tasks:` or `targets:` instead.
 std::string edit_target_yaml(const std::string& text, const Scenario& scenario, const Vec3& point);

@@ -56,9 +56,6 @@ class StudioSession {
   std::string folder() const;
   // The scenario as it is now (edits applied), for tests.
   Scenario scenario() const;
-  // Waits until no run is in progress or the run waits for the person (stalled), up to
-  // timeout_s; true when so. For tests and scripts.
-  bool wait_idle(double timeout_s) const;
 
  private:
   struct Impl;

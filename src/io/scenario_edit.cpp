@@ -139,6 +139,15 @@ std::string edit_obstacle_yaml(const std::string& text, const Scenario& scenario
   return emit(root);
 }
 
+bool has_single_target(const std::string& text) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return root.IsMap() && root["target"];
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
 std::string edit_target_yaml(const std::string& text, const Scenario& scenario, const Vec3& point) {
   YAML::Node root = load(text, scenario);
   if (!root["target"])

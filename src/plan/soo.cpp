@@ -137,6 +137,7 @@ struct SooPlanner::Impl {
   int ee;
   CollisionData data;
   mutable KinematicData snapshot_kin;
+  SooSnapshot observed;  // what notify() hands the observer, reused
 
   VecX q;
   double step;
@@ -261,6 +262,12 @@ struct SooPlanner::Impl {
 
   SooSnapshot snapshot() const {
     SooSnapshot s;
+    fill_snapshot(s);
+    return s;
+  }
+  // Into `s`, reusing its posture's storage (the observer's snapshot allocates nothing per
+  // iteration once it has the robot's size).
+  void fill_snapshot(SooSnapshot& s) const {
     s.state = state;
     s.posture = q;
     forward_kinematics(km, snapshot_kin, q);
@@ -271,7 +278,6 @@ struct SooPlanner::Impl {
     s.stalls = result.stall_count;
     s.guide_points_left = static_cast<int>(subgoals.size());
     s.elapsed_ms = busy_ms;
-    return s;
   }
 
   void notify(bool state_change) {
@@ -283,7 +289,8 @@ struct SooPlanner::Impl {
     } else {
       last_observed = Clock::now();
     }
-    observer(snapshot());
+    fill_snapshot(observed);
+    observer(observed);
   }
 
   StallContext context(StallKind kind, int repeat_of) {

@@ -126,10 +126,10 @@ struct StudioSession::Impl {
   std::string state = "idle";
   json snapshot;                                   // the latest, as sent
   json stall;                                      // the pending stall
-  json result;                                     // the last finished plan (null: none)
+  std::shared_ptr<const PlanResult> last_plan;     // the last finished plan (null: none), with
+  std::shared_ptr<const Scenario> last_plan_scenario;  // its scenario (GET /api/result)
   std::vector<VecX> frame_postures;                // the postures of its frames
-  std::shared_ptr<const PlanResult> last_plan;     // ... in full, with its scenario (GET /api/result)
-  std::shared_ptr<const Scenario> last_plan_scenario;
+  bool target_editable = false;                    // a single top-level target (edit_target_yaml)
   Clock::time_point last_publish{};
   std::thread worker;
   std::atomic<bool> cancel{false};
@@ -180,7 +180,8 @@ struct StudioSession::Impl {
       scenario = std::move(d.scenario);
       scene = std::move(d.scene);
       world = std::move(d.world);
-      result = nullptr;
+      target_editable = has_single_target(yaml);
+      last_plan.reset();
       state = "idle";
     }
     int eyes = -1;
@@ -391,7 +392,6 @@ struct StudioSession::Impl {
     std::lock_guard<std::mutex> lk(m);
     running = false;
     waiting = false;
-    result = out;
     frame_postures = std::move(postures);
     last_plan = std::make_shared<const PlanResult>(r);
     last_plan_scenario = std::make_shared<const Scenario>(s);
@@ -458,7 +458,7 @@ struct StudioSession::Impl {
     running = true;
     step_budget = budget;
     pause = false;
-    result = nullptr;
+    last_plan.reset();
     set_state_locked("running");
     worker = std::thread(&Impl::worker_main, this, scenario, world, person);
   }
@@ -514,18 +514,6 @@ std::vector<StudioEvent> StudioSession::events_after(long long after, double tim
   return out;
 }
 
-bool StudioSession::wait_idle(double timeout_s) const {
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
-  while (Clock::now() < until) {
-    {
-      std::lock_guard<std::mutex> lk(impl_->m);
-      if (!impl_->running || impl_->waiting || impl_->state == "paused") return true;
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(500));
-  }
-  return false;
-}
-
 nlohmann::json StudioSession::result_json() const {
   std::shared_ptr<const PlanResult> r;
   std::shared_ptr<const Scenario> s;
@@ -542,7 +530,7 @@ nlohmann::json StudioSession::state_json() const {
   std::lock_guard<std::mutex> lk(impl_->m);
   json j = impl_->snapshot;
   j["stall"] = impl_->stall;
-  j["has_result"] = !impl_->result.is_null();
+  j["has_result"] = impl_->last_plan != nullptr;
   return j;
 }
 
@@ -606,22 +594,11 @@ nlohmann::json StudioSession::scene_json() const {
                        {"tolerance", t.goal.tolerance}});
   }
   j["targets"] = std::move(targets);
-  // A single top-level target can be moved in the page (edit_target_yaml); a task list is
-  // edited in the file.
-  bool target_editable = false;
+  // A single top-level target can be moved in the page; a task list is edited in the file.
   {
-    std::string yaml;
-    {
-      std::lock_guard<std::mutex> lk(impl_->m);
-      yaml = impl_->text;
-    }
-    try {
-      (void)edit_target_yaml(yaml, s, s.target);
-      target_editable = true;
-    } catch (const InputError&) {
-    }
+    std::lock_guard<std::mutex> lk(impl_->m);
+    j["target_editable"] = impl_->target_editable;
   }
-  j["target_editable"] = target_editable;
   const KinematicModel& km = w->kinematics();
   json joints = json::array();
   for (int k = 0; k < km.num_dof(); ++k) {
@@ -765,7 +742,7 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       std::lock_guard<std::mutex> lk(s.m);
       scene = s.scene;
     }
-    for (const std::string& m : members) (void)scenario_for_member(with, m);  // bad descriptions: an error now
+    for (const std::string& m : members) (void)member_from_description(m);  // a bad description: an error here, not in a worker
     const std::vector<MemberPlan> plans = plan_population(with, members, scene);
     json rows = json::array();
     for (const MemberPlan& mp : plans)
@@ -865,7 +842,6 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
       s.person.clear();
       s.person_yaml.clear();
       s.queued.clear();
-      s.result = nullptr;
       s.frame_postures.clear();
       s.last_plan.reset();
       s.state = "idle";
