@@ -496,13 +496,13 @@ int run_studio(const StudioArgs& a) {
   opt.host = a.host;
   opt.port = a.port;
   opt.assets = a.assets;
-  if (a.host != "127.0.0.1" && a.host != "::1")
-    std::cerr << "manikin studio: warning: listening on " << a.host
-              << " lets other machines drive this studio and read the files below " << session.folder() << "\n";
   if (!std::filesystem::exists(std::filesystem::path(a.assets) / "index.html"))
     std::cerr << "manikin studio: warning: the page is not built (no index.html in " << a.assets
               << "); run make, or give --assets DIR\n";
   opt.on_listening = [&](const std::string& url) {
+    if (a.host != "127.0.0.1" && a.host != "::1")
+      std::cerr << "manikin studio: warning: listening on " << a.host
+                << " lets other machines drive this studio and read the files below " << session.folder() << "\n";
     std::cout << "manikin studio: " << url << std::endl;
     std::cout << "  " << session.scenario().name << " from " << a.file << "; Ctrl-C stops" << std::endl;
     if (a.open) {

@@ -78,8 +78,8 @@ class StudioServer {
  public:
   StudioServer(StudioSession& session, StudioServerOptions options);
   ~StudioServer();
-  // Binds and serves on this thread; returns after stop(). Throws std::runtime_error when it
-  // cannot bind.
+  // Binds and serves on this thread; returns after stop(). Throws InputError when the host is
+  // not an IP address or the address cannot be bound (a port in use).
   void run();
   // From any thread (a signal watcher, a test): run() returns soon after.
   void stop();

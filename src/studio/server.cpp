@@ -408,13 +408,13 @@ void StudioServer::run() {
   Impl& s = *impl_;
   beast::error_code ec;
   const auto address = net::ip::make_address(s.opt.host, ec);
-  if (ec) throw std::runtime_error("cannot listen on '" + s.opt.host + "': not an IP address");
+  if (ec) throw InputError("cannot listen on '" + s.opt.host + "': not an IP address (for example 127.0.0.1 or 0.0.0.0)");
   const tcp::endpoint ep(address, static_cast<unsigned short>(s.opt.port));
   s.acceptor.open(ep.protocol(), ec);
   if (!ec) s.acceptor.set_option(net::socket_base::reuse_address(true), ec);
   if (!ec) s.acceptor.bind(ep, ec);
   if (!ec) s.acceptor.listen(net::socket_base::max_listen_connections, ec);
-  if (ec) throw std::runtime_error("cannot listen on " + s.opt.host + ":" + std::to_string(s.opt.port) + ": " + ec.message());
+  if (ec) throw InputError("cannot listen on " + s.opt.host + ":" + std::to_string(s.opt.port) + ": " + ec.message());
   s.bound_port = s.acceptor.local_endpoint().port();
   s.accept();
   s.hub = std::thread(&Impl::hub_main, &s);
