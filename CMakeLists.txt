@@ -72,12 +72,13 @@ function(manikin_layer name folder)
 endfunction()
 
 manikin_layer(manikin_kinematics kinematics)
-# Motion capture files (C3D, TRC, BVH), read by hand: no packaged library (mocap.hpp).
-manikin_layer(manikin_mocap mocap)
 manikin_layer(manikin_body body PUBLIC manikin_kinematics)
+# Motion capture: files (C3D, TRC, BVH) read by hand, no packaged library (mocap.hpp); the
+# retargeting onto a member (retarget.hpp); the live stream over UDP (Boost.Asio, header-only).
+manikin_layer(manikin_mocap mocap PUBLIC manikin_body PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
 manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
-manikin_layer(manikin_plan plan PUBLIC manikin_collision PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
+manikin_layer(manikin_plan plan PUBLIC manikin_collision manikin_mocap PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
 target_include_directories(manikin_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 manikin_layer(manikin_physics physics PUBLIC manikin_plan PRIVATE mujoco::mujoco)
 manikin_layer(manikin_ergo ergo PUBLIC manikin_plan PRIVATE embree)
@@ -90,7 +91,7 @@ manikin_layer(manikin_studio studio PUBLIC manikin_io PRIVATE Boost::headers)
 
 # Everything, for the apps, tests, benchmarks and tools.
 add_library(manikin INTERFACE)
-target_link_libraries(manikin INTERFACE manikin_studio manikin_mocap)
+target_link_libraries(manikin INTERFACE manikin_studio)
 
 # The studio's page (web/): three.js bundled by esbuild into build/web, which the binary
 # serves. npm ci (make deps) puts the pinned packages of web/package-lock.json in web/node_modules.
@@ -112,7 +113,9 @@ endif()
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/manikin/main.cpp)
   message(FATAL_ERROR "apps/manikin/main.cpp is missing")
 endif()
-add_executable(manikin_cli apps/manikin/main.cpp)
+# One file per group of subcommands (commands.hpp); main.cpp holds the rest.
+file(GLOB MANIKIN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/manikin/*.cpp)
+add_executable(manikin_cli ${MANIKIN_CLI_SOURCES})
 set_target_properties(manikin_cli PROPERTIES OUTPUT_NAME manikin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(manikin_cli PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin_cli PRIVATE manikin CLI11::CLI11)

@@ -18,14 +18,14 @@ LAYERS = {
     "body": (2, ["robot.hpp", "anthropometry.hpp", "manikin.hpp"], "body"),
     "scene": (2, ["scene.hpp", "mesh_file.hpp"], "scene"),
     "collision": (3, ["collision.hpp"], "collision"),
-    "mocap": (3, ["mocap.hpp"], "mocap"),
+    "mocap": (3, ["mocap.hpp", "retarget.hpp", "mocap_stream.hpp"], "mocap"),
     "plan": (4, ["goal.hpp", "plan.hpp", "path.hpp", "advisor.hpp"], "plan"),
     "physics": (5, ["physics.hpp"], "physics"),
     "ergo": (5, ["fatigue.hpp", "strength.hpp", "rula.hpp", "visibility.hpp"], "ergo"),
     "render": (5, ["render.hpp"], "render"),
     "study": (6, ["scenario.hpp", "study.hpp"], "study"),
     "evaluate": (7, ["accessibility.hpp", "evaluate.hpp"], "evaluate"),
-    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp", "scenario_edit.hpp"], "io"),
+    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp", "scenario_edit.hpp", "mocap_mapping.hpp", "mocap_output.hpp"], "io"),
     "studio": (9, ["studio.hpp"], "studio"),
 }
 APPS_RANK = 10

@@ -20,6 +20,8 @@
 #include "manikin/studio.hpp"
 
 #include <CLI/CLI.hpp>
+
+#include "commands.hpp"
 #include <pthread.h>
 #include <csignal>
 #include <cstdlib>
@@ -619,6 +621,8 @@ int main(int argc, char** argv) {
   studio->add_flag("--open", studio_args.open, "open the page in the default browser (xdg-open)");
   studio->add_option("--assets", studio_args.assets, "folder of the built page (default: the build's web/)");
 
+  const Command extra[] = {add_retarget_command(app), add_mapping_command(app), add_stream_command(app)};
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -634,6 +638,8 @@ int main(int argc, char** argv) {
     if (*evaluate_cmd) return run_evaluate(evaluate_args);
     if (*export_cmd) return run_export_mjcf(export_args);
     if (*studio) return run_studio(studio_args);
+    for (const Command& c : extra)
+      if (*c.app) return c.run();
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return 2;
