@@ -131,6 +131,7 @@ foreach(src ${MANIKIN_TOOLS})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${MANIKIN_WARNINGS})
   target_link_libraries(${name} PRIVATE manikin)
+  target_compile_definitions(${name} PRIVATE MANIKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
 

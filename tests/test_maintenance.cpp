@@ -84,3 +84,37 @@ TEST(Maintenance, TheAutomaticEscapeGetsThrough) {
   EXPECT_TRUE(rrt.r.collision_free);
   expect_arm_only(rrt);
 }
+
+TEST(Maintenance, AMotionCaptureDemonstrationGetsThrough) {
+  // The stall of SooAloneStallsAtTheOpening, answered by the recording (housing-demo.trc,
+  // 13 markers at 25 Hz) retargeted onto the member: it guides the arm through the opening.
+  const Planned run = plan_file("housing-male-p50-mocap");
+  ASSERT_EQ(run.r.status, PlanStatus::reached);
+  EXPECT_TRUE(run.r.collision_free);
+  EXPECT_TRUE(inside(final_hand(run)));
+  ASSERT_GE(run.r.stalls.size(), 1u);
+  EXPECT_EQ(run.r.stalls[0].source, "mocap");
+  EXPECT_EQ(run.r.stalls[0].intervention, Intervention::Kind::follow_postures);
+  EXPECT_TRUE(run.r.stalls[0].applied);
+  expect_arm_only(run);
+}
+
+TEST(Maintenance, TheDemonstrationCarriesOverToASmallerMember) {
+  // The P50 man's demonstration on a P5 woman: his joint angles on her body.
+  Scenario s = load_scenario(std::string(MANIKIN_SOURCE_DIR) + "/examples/maintenance/housing-male-p50-mocap.yaml");
+  s = scenario_for_member(s, "female P5");
+  const MocapMotion m = scenario_mocap_motion(s, s.mocap.at(0));
+  ASSERT_FALSE(m.postures.empty());
+  const int elbow = s.robot.model.dof_index("r_elbow_flexion");
+  double lo = 1e9, hi = -1e9;
+  for (const VecX& q : m.postures) {
+    lo = std::min(lo, q[elbow]);
+    hi = std::max(hi, q[elbow]);
+  }
+  EXPECT_GT(hi - lo, 0.3);  // the recorded arm moves: the angles came over
+  CollisionModel world(s.robot, s.scene, s.collision);
+  const PlanResult r = plan_scenario(s, world, "");
+  ASSERT_GE(r.stalls.size(), 1u);
+  EXPECT_EQ(r.stalls[0].source, "mocap");
+  EXPECT_TRUE(r.collision_free);
+}

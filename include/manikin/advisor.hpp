@@ -4,6 +4,7 @@
 #pragma once
 
 #include "manikin/plan.hpp"
+#include "manikin/retarget.hpp"
 
 #include <memory>
 #include <string>
@@ -114,6 +115,31 @@ class EscapeAdvisor : public Advisor {
   EscapeOptions options_;
   unsigned attempts_ = 0;  // over the plan: each attempt its own seed
   double spent_s_ = 0.0;
+};
+
+// A motion-capture demonstration as the co-operating agent of the design paper: at a stall it
+// takes the recorded motion retargeted onto this member (retarget.hpp), finds the recorded
+// posture nearest to the trapped one (over the joints the recording moves), and hands the
+// planner the recording's continuation up to where the recorded hand comes nearest the goal:
+// as guide postures (the trapped posture with the recorded joints), as far as their motions
+// are free; when not even the first one is, as guide points (the member's hand on the
+// recorded postures), which SOO walks through the scene. Then SOO goes on by itself. Frames
+// already followed are not offered again, so repeated stalls move forward in the recording.
+class MocapAdvisor : public Advisor {
+ public:
+  static constexpr const char* kName = "mocap";   // StallRecord::source of its answers
+  // on_stall: the stall (1-based, over the task sequence) it answers; 0: every stall.
+  MocapAdvisor(MocapMotion motion, int on_stall = 0, std::string label = "")
+      : motion_(std::move(motion)), on_stall_(on_stall), label_(std::move(label)) {}
+  std::string name() const override { return kName; }
+  Intervention advise(const StallContext& stall) override;
+  const MocapMotion& motion() const { return motion_; }
+
+ private:
+  MocapMotion motion_;
+  int on_stall_ = 0;
+  std::string label_;
+  int used_until_ = 0;   // the next frame that may be offered
 };
 
 }  // namespace manikin

@@ -56,6 +56,9 @@ MarkerTrajectory parse_c3d(const std::string& bytes, const std::string& file_nam
 // X Y Z per marker; an empty or missing cell is a gap.
 MarkerTrajectory read_trc(const std::string& path);
 MarkerTrajectory parse_trc(const std::string& text, const std::string& file_name);
+// A trajectory as TRC text (tab-separated, in `units`: mm, cm or m; gaps as empty cells), as
+// OpenSim writes it; read_trc reads it back.
+std::string trc_text(const MarkerTrajectory& trajectory, const std::string& units = "mm");
 
 // A BVH skeleton and its motion, as the file states them (offsets in the file's unit, angles
 // in degrees).

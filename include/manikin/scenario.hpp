@@ -72,6 +72,20 @@ struct StartIntent {
   std::vector<HandRest> hands;
 };
 
+// A motion-capture demonstration offered at a stall, as the design paper's second agent:
+//   interventions: [{on_stall: 1, mocap: demo.trc, mapping: upper_body_13, subject: male P50}]
+// The recording is retargeted onto each member (scenario_mocap_advisor): without `subject`
+// the member's own manikin, placed as the scenario places it, is fitted to the markers; with
+// it, the demonstrator's manikin is, and the joint angles carry over to the member.
+struct MocapGuide {
+  int on_stall = 0;              // 0: every stall
+  std::string file;              // the recording as given (for the result)
+  MarkerTrajectory recording;    // C3D, TRC, or BVH joints (bvh_as_markers)
+  MarkerMapping mapping;
+  std::string subject;           // member description of the demonstrator; empty: the member
+  int line = 0;                  // where the scenario gives it
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -99,6 +113,7 @@ struct Scenario {
   EscapeOptions escape;
   RrtOptions rrt;
   std::vector<ScriptedAction> interventions;
+  std::vector<MocapGuide> mocap;  // demonstrations offered after the script (before the escape)
 
   // The file's units, to print values back in them where that helps the user.
   std::string length_unit = "m";  // mm | cm | m

@@ -55,6 +55,9 @@ struct RunOptions {
   std::function<void(size_t task, const SooSnapshot&)> observer;
 };
 
+// A scenario's motion-capture guide retargeted onto its member (MocapGuide says how).
+MocapMotion scenario_mocap_motion(const Scenario& scenario, const MocapGuide& guide);
+
 // Runs the planner on each task in turn, from the posture the previous one ended in, with the
 // scenario's interventions as scripted advice for soo and soo-auto (stall numbers count over
 // the whole sequence), then the external advisor, then (soo-auto) the escape. The result

@@ -9,6 +9,7 @@
 #include "manikin/text.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/mesh_file.hpp"
+#include "manikin/mocap_mapping.hpp"
 
 #include "yaml_reader.hpp"
 
@@ -30,6 +31,64 @@ namespace {
 using namespace yaml_io;
 
 // ---- the parts of a scenario -------------------------------------------------------------
+
+// {on_stall: 1, mocap: demo.trc, mapping: upper_body_13, subject: male P50}: the recording read
+// now (relative to the scenario), so a bad file is an error of this scenario.
+MocapGuide read_mocap_guide(const Context& ctx, const YAML::Node& n, const std::string& path, const Scenario& s) {
+  Map m(ctx, n, path, "a map like {on_stall: 1, mocap: demo.trc, mapping: upper_body_13}");
+  m.allow({"on_stall", "mocap", "mapping", "subject", "note"});
+  if (!s.manikin) ctx.fail(*m.find("mocap"), "'" + m.path("mocap") + "': a motion-capture guide needs the manikin (robot: {preset: manikin})");
+  MocapGuide g;
+  g.line = n.Mark().line + 1;
+  if (auto v = m.find("on_stall")) g.on_stall = static_cast<int>(ctx.whole(*v, m.path("on_stall"), 1, std::numeric_limits<int>::max()));
+  const YAML::Node fn = *m.find("mocap");
+  g.file = ctx.text(fn, m.path("mocap"));
+  namespace fs = std::filesystem;
+  fs::path full(g.file);
+  if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+  const std::string ext = lowercase(full.extension().string());
+  if (ext != ".trc" && ext != ".c3d" && ext != ".bvh")
+    ctx.fail(fn, "'" + m.path("mocap") + "' must be a .trc, .c3d or .bvh file, got '" + shorten(g.file) + "'");
+  if (auto v = m.find("mapping")) {
+    const std::string name = ctx.text(*v, m.path("mapping"));
+    fs::path mp(name);
+    const auto& shipped = builtin_marker_mappings();
+    const bool builtin = std::find(shipped.begin(), shipped.end(), name) != shipped.end();
+    if (!builtin && mp.is_relative() && ctx.file != "<string>" && name.find('.') != std::string::npos)
+      mp = fs::path(ctx.file).parent_path() / mp;
+    try {
+      g.mapping = marker_mapping(builtin ? name : mp.string());
+    } catch (const InputError& e) {
+      if (e.line() > 0) throw;  // located in the mapping file itself
+      ctx.fail(*v, e.message());
+    }
+  }
+  try {
+    if (ext == ".bvh") {
+      if (!m.has("mapping")) g.mapping = builtin_marker_mapping("cmu_bvh");
+      g.recording = bvh_as_markers(read_bvh(full.string()), g.mapping.scale);
+    } else {
+      g.recording = ext == ".trc" ? read_trc(full.string()) : read_c3d(full.string());
+      if (!m.has("mapping")) g.mapping = guess_marker_mapping(g.recording, false);
+    }
+  } catch (const InputError& e) {
+    if (e.line() > 0 || std::string(e.what()).find(full.string()) != std::string::npos) throw;  // located in the recording
+    ctx.fail(fn, e.message());
+  }
+  const MarkerBinding bind = bind_markers(g.recording, g.mapping);
+  if (bind.bound() < 3)
+    ctx.fail(fn, "'" + m.path("mocap") + "': the recording has " + std::to_string(bind.bound()) + " of the markers of mapping '" +
+                     g.mapping.name + "' (missing: " + join_words(bind.missing) + ")");
+  if (auto v = m.find("subject")) {
+    g.subject = ctx.text(*v, m.path("subject"));
+    try {
+      member_from_description(g.subject);
+    } catch (const InputError& e) {
+      ctx.fail(*v, "'" + m.path("subject") + "': " + e.message());
+    }
+  }
+  return g;
+}
 
 const std::vector<std::string> kTopKeys = {"name",      "description", "units",   "robot",
                                            "start",     "target",      "targets", "tasks",
@@ -921,8 +980,10 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
 
   if (auto iv = top.find("interventions"); iv && !iv->IsNull()) {
     const auto items = ctx.list(*iv, "interventions", "interventions", 0, std::numeric_limits<size_t>::max());
-    for (size_t i = 0; i < items.size(); ++i)
-      s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model));
+    for (size_t i = 0; i < items.size(); ++i) {
+      if (items[i].IsMap() && items[i]["mocap"]) s.mocap.push_back(read_mocap_guide(ctx, items[i], item_path("interventions", i), s));
+      else s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model));
+    }
   }
   if (auto ev = top.find("evaluation"); ev && !ev->IsNull()) read_evaluation(ctx, *ev, s);
   // The start as an intent: solved for this member in this scene (a located error if it

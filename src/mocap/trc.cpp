@@ -12,6 +12,8 @@
 #include "mocap_internal.hpp"
 
 #include <charconv>
+#include <cstdio>
+#include <stdexcept>
 #include <cmath>
 #include <limits>
 
@@ -152,5 +154,46 @@ MarkerTrajectory parse_trc(const std::string& text, const std::string& file_name
 }
 
 MarkerTrajectory read_trc(const std::string& path) { return parse_trc(mocap_detail::read_mocap_file(path, "TRC"), path); }
+
+std::string trc_text(const MarkerTrajectory& t, const std::string& units) {
+  const double f = units == "mm" ? 1000.0 : units == "cm" ? 100.0 : units == "m" ? 1.0 : 0.0;
+  if (f == 0.0) throw std::invalid_argument("trc_text: units must be mm, cm or m");
+  if (!(t.rate > 0)) throw std::invalid_argument("trc_text: the trajectory has no frame rate");
+  const std::size_t frames = t.frame_count(), n = t.labels.size();
+  std::string out;
+  char buf[64];
+  const auto num = [&](double v) {
+    const int k = std::snprintf(buf, sizeof buf, "%.6g", v);
+    out.append(buf, static_cast<std::size_t>(k));
+  };
+  out += "PathFileType\t4\t(X/Y/Z)\t" + (t.file.empty() ? std::string("markers.trc") : t.file) + "\n";
+  out += "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+  num(t.rate); out += '\t'; num(t.rate);
+  out += "\t" + std::to_string(frames) + "\t" + std::to_string(n) + "\t" + units + "\t";
+  num(t.rate);
+  out += "\t" + std::to_string(t.first_frame) + "\t" + std::to_string(frames) + "\n";
+  out += "Frame#\tTime";
+  for (const std::string& l : t.labels) out += "\t" + l + "\t\t";
+  out += "\n\t";
+  for (std::size_t m = 0; m < n; ++m) {
+    const std::string k = std::to_string(m + 1);
+    out += "\tX" + k + "\tY" + k + "\tZ" + k;
+  }
+  out += "\n\n";
+  for (std::size_t fr = 0; fr < frames; ++fr) {
+    out += std::to_string(t.first_frame + static_cast<int>(fr));
+    out += '\t';
+    num(static_cast<double>(fr) / t.rate);
+    for (std::size_t m = 0; m < n; ++m) {
+      const Vec3& p = t.at(fr, m);
+      for (int c = 0; c < 3; ++c) {
+        out += '\t';
+        if (std::isfinite(p[c])) num(p[c] * f);  // a gap stays an empty cell
+      }
+    }
+    out += '\n';
+  }
+  return out;
+}
 
 }  // namespace manikin

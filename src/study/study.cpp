@@ -139,6 +139,19 @@ ComfortModel scenario_comfort(const Scenario& scenario) {
   return uniform_comfort(km, VecX::Zero(km.num_dof()));
 }
 
+MocapMotion scenario_mocap_motion(const Scenario& scenario, const MocapGuide& guide) {
+  if (!scenario.manikin) throw InputError(scenario.file, guide.line, 0, "a motion-capture guide needs the manikin");
+  const Member member = member_from_description(scenario.manikin->member);
+  if (guide.subject.empty()) return retarget(guide.recording, guide.mapping, scenario.robot, member);
+  // The demonstrator's body where the scenario puts the member, then its joint angles on the
+  // member: the posture carries over, the hand goes where the member's arm takes it.
+  const Member subject = member_from_description(guide.subject);
+  Robot body = make_manikin(subject);
+  place_manikin(body, scenario.manikin->position, scenario.manikin->facing, scenario.stance == "sitting",
+                scenario.manikin->seat_height);
+  return carry_over(retarget(guide.recording, guide.mapping, body, subject));
+}
+
 PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, const std::string& planner) {
   RunOptions o;
   o.planner = planner;
@@ -161,6 +174,8 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
   // escape advisor keeps its own count of calls for its seeds).
   ChainAdvisor chain;
   if (!scenario.interventions.empty()) chain.add(std::make_unique<ScriptedAdvisor>(scenario.interventions));
+  for (const MocapGuide& g : scenario.mocap)
+    chain.add(std::make_unique<MocapAdvisor>(scenario_mocap_motion(scenario, g), g.on_stall, g.file));
   if (options.advisor) chain.add_ref(*options.advisor);
   if (name == "soo-auto") chain.add(std::make_unique<EscapeAdvisor>(scenario.escape));
 
