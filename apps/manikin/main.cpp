@@ -17,6 +17,7 @@
 #include "manikin/mjcf_export.hpp"
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
+#include "manikin/mocap_mapping.hpp"
 #include "manikin/studio.hpp"
 
 #include <CLI/CLI.hpp>
@@ -480,6 +481,8 @@ struct StudioArgs {
   int port = 8421;
   bool open = false;
   std::string assets = MANIKIN_STUDIO_ASSETS;
+  std::string mocap;    // udp://HOST:PORT
+  std::string mapping;  // the live mapping (name or file)
 };
 
 // The studio until Ctrl-C (SIGINT) or SIGTERM: a thread waits for the signal and stops the
@@ -501,6 +504,14 @@ int run_studio(const StudioArgs& a) {
   if (!std::filesystem::exists(std::filesystem::path(a.assets) / "index.html"))
     std::cerr << "manikin studio: warning: the page is not built (no index.html in " << a.assets
               << "); run make, or give --assets DIR\n";
+  opt.mocap_udp = a.mocap;
+  if (!a.mapping.empty()) {
+    if (a.mocap.empty()) throw InputError("--mapping is the live stream's marker mapping: give --mocap udp://HOST:PORT too");
+    session.set_live_mapping(marker_mapping(a.mapping));
+  }
+  opt.on_mocap_listening = [](const std::string& url) {
+    std::cout << "manikin studio: motion capture on " << url << " (marker datagrams, docs/mocap.md)" << std::endl;
+  };
   opt.on_listening = [&](const std::string& url) {
     if (a.host != "127.0.0.1" && a.host != "::1")
       std::cerr << "manikin studio: warning: listening on " << a.host
@@ -620,6 +631,11 @@ int main(int argc, char** argv) {
   studio->add_option("--host", studio_args.host, "address to listen on (default 127.0.0.1, this machine only)");
   studio->add_flag("--open", studio_args.open, "open the page in the default browser (xdg-open)");
   studio->add_option("--assets", studio_args.assets, "folder of the built page (default: the build's web/)");
+  studio->add_option("--mocap", studio_args.mocap,
+                     "listen for live marker frames (UDP datagrams, docs/mocap.md) that drive the manikin: "
+                     "udp://127.0.0.1:9400 (port 0: any free port)");
+  studio->add_option("--mapping", studio_args.mapping,
+                     "the live stream's marker mapping: a shipped one (manikin mapping) or a file (default upper_body_13)");
 
   const Command extra[] = {add_retarget_command(app), add_mapping_command(app), add_stream_command(app)};
 

@@ -10,6 +10,8 @@
 // The studio layer sits above io (it reads and writes scenario files) and below the apps.
 #pragma once
 
+#include "manikin/mocap_stream.hpp"
+#include "manikin/retarget.hpp"
 #include "manikin/scenario.hpp"
 
 #include <nlohmann/json.hpp>
@@ -52,6 +54,18 @@ class StudioSession {
   std::vector<StudioEvent> events_after(long long after, double timeout_s) const;
   long long last_event() const;
 
+  // Live motion capture (docs/mocap.md): a frame of markers (from the UDP receiver or the
+  // page's `mocap_frame` command) retargeted onto the open scenario's member with the live
+  // mapping (default upper_body_13: markers in the scene's frame), warm-started from the last
+  // frame, and published as a `live` event (posture, link poses, the markers placed, the
+  // residual RMS, the latency from `frame.received` to the posture). One frame at a time:
+  // a frame that arrives while another is solved is dropped (counted), never queued.
+  // Throws InputError when the frame has none of the mapping's markers.
+  void live_frame(const MarkerFrame& frame);
+  void set_live_mapping(const MarkerMapping& mapping);
+  // Frames taken and dropped, the last frame, latency percentiles (ms) of the last 1000.
+  nlohmann::json live_json() const;
+
   // The folder of the opened scenario: the only files the server serves besides its assets.
   std::string folder() const;
   // The scenario as it is now (edits applied), for tests.
@@ -71,6 +85,10 @@ struct StudioServerOptions {
   size_t max_body = 256 * 1024;    // bytes of a request body
   // Called once the socket is bound, with the URL to open (the CLI prints it).
   std::function<void(const std::string& url)> on_listening;
+  // Live motion capture: "udp://HOST:PORT" to listen for marker datagrams (mocap_stream.hpp)
+  // and drive the manikin (StudioSession::live_frame); empty: none. Port 0: any free port.
+  std::string mocap_udp;
+  std::function<void(const std::string& url)> on_mocap_listening;
 };
 
 // Serves a session: the page, the API and the events (web/API.md) on one port.

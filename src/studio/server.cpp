@@ -406,6 +406,16 @@ StudioServer::~StudioServer() {
 
 void StudioServer::run() {
   Impl& s = *impl_;
+  // The live motion-capture stream: its address is checked before anything is bound. Port 0
+  // (any free port) is for tests and scripts; on_mocap_listening says which was taken.
+  std::unique_ptr<MarkerReceiver> mocap;
+  UdpEndpoint mocap_at;
+  if (!s.opt.mocap_udp.empty()) {
+    const std::string& url = s.opt.mocap_udp;
+    const bool any_port = url.size() > 2 && url.compare(url.size() - 2, 2, ":0") == 0;
+    mocap_at = any_port ? parse_udp_url(url.substr(0, url.size() - 1) + "1") : parse_udp_url(url);
+    if (any_port) mocap_at.port = 0;
+  }
   beast::error_code ec;
   const auto address = net::ip::make_address(s.opt.host, ec);
   if (ec) throw InputError("cannot listen on '" + s.opt.host + "': not an IP address (for example 127.0.0.1 or 0.0.0.0)");
@@ -424,7 +434,17 @@ void StudioServer::run() {
   if (host == "0.0.0.0" || host == "::") host = "127.0.0.1";
   if (host.find(':') != std::string::npos) host = "[" + host + "]";
   if (s.opt.on_listening) s.opt.on_listening("http://" + host + ":" + std::to_string(s.bound_port) + "/");
+  if (!s.opt.mocap_udp.empty()) {
+    // Each frame is solved on the receiver's thread; frames that arrive meanwhile are drained
+    // there and only the newest is taken (mocap_stream.hpp). A bad frame is counted, not fatal.
+    mocap = std::make_unique<MarkerReceiver>(mocap_at.host, mocap_at.port,
+                                             [&s](const MarkerFrame& f) { s.session.live_frame(f); });
+    std::string mhost = mocap->host();
+    if (mhost.find(':') != std::string::npos) mhost = "[" + mhost + "]";
+    if (s.opt.on_mocap_listening) s.opt.on_mocap_listening("udp://" + mhost + ":" + std::to_string(mocap->port()));
+  }
   s.ioc.run();  // until stop()
+  if (mocap) mocap->stop();
   for (std::thread& t : s.io_threads) t.join();
   s.io_threads.clear();
   if (s.hub.joinable()) s.hub.join();

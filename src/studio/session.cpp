@@ -12,6 +12,7 @@
 #include "manikin/collision.hpp"
 #include "manikin/evaluate.hpp"
 #include "manikin/manikin.hpp"
+#include "manikin/mocap_mapping.hpp"
 #include "manikin/result.hpp"
 #include "manikin/scenario_edit.hpp"
 #include "manikin/scenario_file.hpp"
@@ -137,6 +138,18 @@ struct StudioSession::Impl {
   // for the line of sight); -1: none. Set when a document is adopted.
   std::atomic<int> eye_frame{-1};
   std::mutex command_mutex;
+
+  // ---- live motion capture; guarded by lm ----
+  std::mutex lm;
+  MarkerMapping live_mapping = builtin_marker_mapping("upper_body_13");
+  std::shared_ptr<const Scenario> live_scenario;   // what live_ik was made for
+  std::shared_ptr<const CollisionModel> live_world;  // keeps the robot live_ik points at
+  std::unique_ptr<MarkerIk> live_ik;
+  std::vector<std::string> live_labels;            // the last frame's labels ...
+  std::vector<int> live_point_label;               // ... and, per mapping point, its index there
+  std::deque<double> live_latency;                 // ms, the last 1000 frames
+  std::uint64_t live_last = 0;
+  std::atomic<std::uint64_t> live_taken{0}, live_dropped{0};
 
   // ---- events; guarded by em ----
   mutable std::mutex em;
@@ -514,6 +527,94 @@ std::vector<StudioEvent> StudioSession::events_after(long long after, double tim
   return out;
 }
 
+void StudioSession::set_live_mapping(const MarkerMapping& mapping) {
+  std::lock_guard<std::mutex> lk(impl_->lm);
+  impl_->live_mapping = mapping;
+  impl_->live_ik.reset();
+}
+
+void StudioSession::live_frame(const MarkerFrame& frame) {
+  Impl& s = *impl_;
+  const Clock::time_point received = frame.received == Clock::time_point{} ? Clock::now() : frame.received;
+  // One frame at a time: a frame that arrives while another is solved is late already.
+  std::unique_lock<std::mutex> lk(s.lm, std::try_to_lock);
+  if (!lk.owns_lock()) {
+    ++s.live_dropped;
+    return;
+  }
+  std::shared_ptr<const Scenario> sc;
+  std::shared_ptr<const CollisionModel> w;
+  {
+    std::lock_guard<std::mutex> g(s.m);
+    sc = s.scenario;
+    w = s.world;
+  }
+  if (!sc->manikin) throw InputError("live motion capture drives the manikin; this scenario's robot is not one");
+  if (!s.live_ik || sc != s.live_scenario) {
+    RetargetOptions o;
+    o.seed = sc->start;
+    s.live_ik = std::make_unique<MarkerIk>(w->robot(), s.live_mapping, member_from_description(sc->manikin->member), o);
+    s.live_scenario = sc;
+    s.live_world = w;
+    s.live_labels.clear();
+  }
+  if (frame.labels != s.live_labels) {
+    MarkerTrajectory labels;
+    labels.labels = frame.labels;
+    s.live_point_label = bind_markers(labels, s.live_mapping).marker_of_point;
+    s.live_labels = frame.labels;
+  }
+  std::vector<Vec3> measured(s.live_mapping.points.size(), Vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+  int present = 0;
+  for (size_t i = 0; i < measured.size(); ++i) {
+    const int k = s.live_point_label[i];
+    if (k < 0 || k >= static_cast<int>(frame.positions.size())) continue;
+    const Vec3& p = frame.positions[static_cast<size_t>(k)];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
+    measured[i] = s.live_mapping.lab_to_world * p;
+    ++present;
+  }
+  if (present == 0) {
+    std::vector<std::string> names;
+    for (const MarkerPoint& p : s.live_mapping.points) names.push_back(p.marker);
+    throw InputError("the marker frame has none of the markers of mapping '" + s.live_mapping.name + "' (" + join_words(names) + ")");
+  }
+  const MarkerIk::Solution& sol = s.live_ik->solve(measured);
+  const double latency = std::chrono::duration<double, std::milli>(Clock::now() - received).count();
+  ++s.live_taken;
+  s.live_last = frame.frame;
+  s.live_latency.push_back(latency);
+  while (s.live_latency.size() > 1000) s.live_latency.pop_front();
+  KinematicData kin(w->kinematics());
+  json e;
+  e["frame"] = frame.frame;
+  e["posture"] = vecx(sol.q);
+  e["poses"] = s.poses_of(*w, kin, sol.q);  // leaves kin at sol.q
+  const int hand = w->kinematics().frame_or_end_effector(-1);
+  e["hand"] = vec(kin.frames[static_cast<size_t>(hand)].p);
+  json markers = json::array();
+  for (const Vec3& m : measured)
+    markers.push_back(std::isfinite(m.x()) ? vec(Vec3(sol.root * m)) : json(nullptr));
+  e["markers"] = std::move(markers);
+  e["rms_mm"] = std::isfinite(sol.rms) ? json(1000.0 * sol.rms) : json(nullptr);
+  e["latency_ms"] = latency;
+  e["taken"] = s.live_taken.load();
+  e["dropped"] = s.live_dropped.load();
+  s.publish("live", e);
+}
+
+nlohmann::json StudioSession::live_json() const {
+  Impl& s = *impl_;
+  std::lock_guard<std::mutex> lk(s.lm);
+  std::vector<double> v(s.live_latency.begin(), s.live_latency.end());
+  std::sort(v.begin(), v.end());
+  const auto pct = [&](double p) {
+    return v.empty() ? json(nullptr) : json(v[static_cast<size_t>(p * static_cast<double>(v.size() - 1))]);
+  };
+  return {{"mapping", s.live_mapping.name}, {"taken", s.live_taken.load()}, {"dropped", s.live_dropped.load()},
+          {"last_frame", s.live_last}, {"latency_ms", {{"p50", pct(0.5)}, {"p99", pct(0.99)}, {"max", pct(1.0)}}}};
+}
+
 nlohmann::json StudioSession::result_json() const {
   std::shared_ptr<const PlanResult> r;
   std::shared_ptr<const Scenario> s;
@@ -645,7 +746,7 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
   static const std::vector<std::string> kCommands = {
       "run",   "pause",   "step",   "reset",   "cancel", "set_step", "set_posture", "guide_points", "guide_postures",
       "resume", "escape", "undo",   "pose",    "ik",     "edit",     "replan",      "member",       "population",
-      "evaluate", "save"};
+      "evaluate", "save", "mocap_frame", "live"};
   if (std::find(kCommands.begin(), kCommands.end(), cmd) == kCommands.end())
     throw InputError("unknown command '" + shorten(cmd) + "'" + suggestion(cmd, kCommands));
 
@@ -674,6 +775,16 @@ nlohmann::json StudioSession::command(const nlohmann::json& req) {
     }
     return q;
   };
+
+  // ---- live motion capture: a frame of markers, as a UDP datagram's JSON (docs/mocap.md) ----
+  if (cmd == "mocap_frame") {
+    const std::string text = need(req, "frame").dump();
+    MarkerFrame f = decode_marker_datagram(text.data(), text.size());
+    f.received = Clock::now();
+    live_frame(f);
+    return {{"ok", true}, {"live", live_json()}};
+  }
+  if (cmd == "live") return {{"ok", true}, {"live", live_json()}};
 
   // ---- queries: no change to the document or the run ----
   if (cmd == "pose" || cmd == "ik") {

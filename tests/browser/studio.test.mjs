@@ -61,8 +61,8 @@ function sceneCopy() {
 }
 
 /** Starts `manikin studio FILE --port 0`; resolves to {url, child, output()} once it prints its URL. */
-function startServer(file = sceneCopy()) {
-  const args = ['studio', file, '--port', '0', ...(ASSETS ? ['--assets', resolve(ASSETS)] : [])];
+function startServer(file = sceneCopy(), extra = []) {
+  const args = ['studio', file, '--port', '0', ...(ASSETS ? ['--assets', resolve(ASSETS)] : []), ...extra];
   const child = spawn(BIN, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let output = '';
   return new Promise((resolveStart, reject) => {
@@ -433,6 +433,55 @@ test('1000 malformed commands get 400 and the server goes on', { skip: SKIP_SERV
     assert.equal(scene.status, 200);
     assert.ok((await scene.json()).obstacles.length > 0);
   } finally {
+    await stopServer(server);
+  }
+});
+
+test('live capture: a recording streamed at 25 Hz over UDP drives the manikin in the page', { skip: SKIP || false, timeout: 240000 }, async () => {
+  const server = await startServer(sceneCopy(), ['--mocap', 'udp://127.0.0.1:0']);
+  const browser = await chromium().launch(LAUNCH);
+  try {
+    let udp = null;
+    for (let i = 0; i < 100 && !udp; i += 1) {
+      udp = server.output().match(/motion capture on (udp:\/\/\S+)/)?.[1];
+      if (!udp) await sleep(100);
+    }
+    assert.ok(udp, `the studio printed no motion-capture address:\n${server.output()}`);
+    const context = await browser.newContext({ viewport: VIEWPORT });
+    const page = await openStudio(context, server.url);
+    const start = await page.evaluate(() => window.studio.handPosition());
+    // The demonstration of the mocap-guided maintenance example (13 markers), replayed at the
+    // design paper's 25 Hz as a stand-in for a live system.
+    const demo = join(REPO, 'examples', 'maintenance', 'housing-demo.trc');
+    const sender = spawn(BIN, ['stream', demo, '--to', udp, '--rate', '25'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let sent = '';
+    sender.stdout.on('data', (c) => { sent += c; });
+    sender.stderr.on('data', (c) => { sent += c; });
+    await page.waitForFunction(() => window.studio.liveCount >= 100, null, { timeout: 60000 });
+    await shot(page, '20-live.png');
+    const code = await new Promise((r) => (sender.exitCode != null ? r(sender.exitCode) : sender.once('exit', r)));
+    assert.equal(code, 0, `manikin stream failed:\n${sent}`);
+    await sleep(500);
+    const live = await page.evaluate(() => ({ count: window.studio.liveCount, last: window.studio.live, lat: window.studio.liveLatencies }));
+    // 246 frames sent; over loopback at 25 Hz none is late
+    assert.ok(live.count >= 240, `only ${live.count} of 246 frames reached the page`);
+    const p50 = percentile(live.lat, 50), p99 = percentile(live.lat, 99);
+    measure('live_latency_p50_ms', p50, 'ms');
+    measure('live_latency_p99_ms', p99, 'ms');
+    assert.ok(p99 < 20, `datagram to posture p99 ${p99} ms (target 20 ms)`);
+    // The manikin followed: the hand left its start and ended in the housing's opening
+    const end = live.last.hand;
+    const moved = Math.hypot(end[0] - start[0], end[1] - start[1], end[2] - start[2]);
+    assert.ok(moved > 0.3, `the hand moved ${moved} m`);
+    const target = [0.46, -0.20, 1.09];
+    const off = Math.hypot(end[0] - target[0], end[1] - target[1], end[2] - target[2]);
+    assert.ok(off < 0.15, `the streamed hand ended ${off} m from the part`);
+    assert.ok(live.last.rms_mm < 5, `marker RMS ${live.last.rms_mm} mm`);
+    const status = await page.textContent('#live-status');
+    assert.match(status, /taken/);
+    await shot(page, '21-live-end.png');
+  } finally {
+    await browser.close();
     await stopServer(server);
   }
 });

@@ -76,6 +76,7 @@ class App {
       result: (r) => this.onResult(r),
       scene: () => this.reloadScene(),
       population: (p) => this.design.showPopulation(p),
+      live: (l) => this.onLive(l),
       message: (m) => this.message(m.level || 'info', m.text),
       error: (text) => { if (this.ready) this.message('warning', text); },
     });
@@ -174,6 +175,24 @@ class App {
     this.interventions.onSnapshot(s);
   }
 
+  /** A live motion-capture frame retargeted by the server: the manikin follows it (unless a
+   *  preview or the timeline is shown), its markers are drawn, the latency is shown. */
+  onLive(l) {
+    this.live = l;
+    this.liveCount = (this.liveCount || 0) + 1;
+    this.liveLatencies = this.liveLatencies || [];
+    this.liveLatencies.push(l.latency_ms);
+    if (this.liveLatencies.length > 1000) this.liveLatencies.shift();
+    if (!this.preview && !this.timelineShown) {
+      this.draw({ poses: l.poses, posture: l.posture, hand: l.hand, colliding: [] });
+      this.view.setMarkers(l.markers || []);
+    }
+    $('live-section').hidden = false;
+    const rms = l.rms_mm == null ? '–' : `${l.rms_mm.toFixed(1)} mm`;
+    $('live-status').textContent = `frame ${l.frame} · ${l.taken} taken, ${l.dropped} dropped · marker RMS ${rms} · ` +
+      `latency ${l.latency_ms.toFixed(1)} ms`;
+  }
+
   onStall(stall) {
     this.record('stall', stall);
     this.lastStall = stall;
@@ -228,6 +247,9 @@ window.studio = {
   get ikTimes() { return app.interventions.ikTimes; },
   get runSnapshots() { return app.planner.runSnapshots; },
   get log() { return app.log; },
+  get live() { return app.live; },
+  get liveCount() { return app.liveCount || 0; },
+  get liveLatencies() { return (app.liveLatencies || []).slice(); },
   get logCount() { return app.logCount; },
   project: (p) => app.view.project(p),
   handPosition: () => app.hand.slice(),

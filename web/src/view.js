@@ -358,6 +358,24 @@ export class View {
     this.invalidate();
   }
 
+  /** The live stream's markers as small spheres (null entries: missing); [] hides them. */
+  setMarkers(points) {
+    if (!this.markerGroup) {
+      this.markerGroup = new THREE.Group();
+      this.overlay.add(this.markerGroup);
+    }
+    const group = this.markerGroup;
+    while (group.children.length < points.length) {
+      group.add(new THREE.Mesh(new THREE.SphereGeometry(0.008, 10, 8), new THREE.MeshBasicMaterial({ color: 0xd81b60 })));
+    }
+    group.children.forEach((m, i) => {
+      const p = points[i];
+      m.visible = !!p;
+      if (p) m.position.set(...p);
+    });
+    this.invalidate();
+  }
+
   setViaPoints(points) {
     for (const child of [...this.viaGroup.children]) { this.viaGroup.remove(child); disposeTree(child); }
     points.forEach((p, i) => {
