@@ -33,7 +33,7 @@ test: build
 # The multi-threaded tests (suites named Threads*) under ThreadSanitizer, in their own build:
 # the library and the test programs that hold them. scripts/tsan.supp: what is not ours.
 TSAN_BUILD ?= build-tsan
-TSAN_TESTS = test_collision test_visibility test_parallel test_soo_planner test_studio
+TSAN_TESTS = test_collision test_visibility test_parallel test_soo_planner test_studio test_mocap_stream
 tsan: deps
 	cmake -S . -B $(TSAN_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMANIKIN_TSAN=ON -DMANIKIN_BUILD_BENCH=OFF
 	cmake --build $(TSAN_BUILD) -j $(JOBS) --target $(TSAN_TESTS)

@@ -7,6 +7,7 @@
 #include "manikin/manikin.hpp"
 #include "manikin/mocap.hpp"
 #include "manikin/mocap_mapping.hpp"
+#include "manikin/mocap_stream.hpp"
 #include "manikin/retarget.hpp"
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 #include <random>
 #include <string>
 #include <vector>
@@ -108,6 +111,40 @@ int main() {
     rows.push_back(run("cmu_131_01.bvh (root free, whole body, fitted, joints placed)", cmu, cp.mapping, cp.member));
   } else {
     std::printf("(../shared/data/mocap is absent: the shared recordings are skipped)\n");
+  }
+  // Live: the maintenance demonstration (13 markers) sent at 100 Hz over loopback UDP to a
+  // MarkerReceiver whose callback retargets each frame, as the studio's does: the time from the
+  // datagram read from the socket to the posture solved.
+  {
+    const std::string demo = std::string(MANIKIN_SOURCE_DIR) + "/examples/maintenance/housing-demo.trc";
+    const MarkerTrajectory rec = read_trc(demo);
+    const Member member = member_from_description("male P50");
+    const Robot robot = make_manikin(member);
+    const MarkerMapping mapping = builtin_marker_mapping("upper_body_13");
+    MarkerIk ik(robot, mapping, member);
+    std::mutex mu;
+    std::vector<double> latency;
+    MarkerReceiver receiver("127.0.0.1", 0, [&](const MarkerFrame& f) {
+      std::vector<Vec3> measured(mapping.points.size(), Vec3::Constant(NAN));
+      for (std::size_t i = 0; i < mapping.points.size(); ++i)
+        for (std::size_t k = 0; k < f.labels.size(); ++k)
+          if (f.labels[k] == mapping.points[i].marker) measured[i] = f.positions[k];
+      ik.solve(measured);
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - f.received).count();
+      std::lock_guard<std::mutex> lk(mu);
+      latency.push_back(ms);
+    });
+    MarkerSendOptions so;
+    so.rate = 100;
+    so.loops = 4;
+    const std::size_t sent = send_marker_file(rec, "127.0.0.1", receiver.port(), so);
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    receiver.stop();
+    std::sort(latency.begin(), latency.end());
+    const auto pct = [&](double p) { return latency.empty() ? NAN : latency[static_cast<std::size_t>(p * (latency.size() - 1))]; };
+    std::printf("live: %zu frames sent at 100 Hz, %zu retargeted, %llu dropped as late; datagram read to posture: p50 %.3f ms, "
+                "p99 %.3f ms, max %.3f ms (target: p99 under 20 ms)\n\n",
+                sent, latency.size(), static_cast<unsigned long long>(receiver.stats().dropped_late), pct(0.5), pct(0.99), pct(1.0));
   }
   std::printf("| trial | frames | markers | joints | frames/s | x OpenSim (19 fps) | median RMS (mm) | iterations/frame |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");

@@ -20,4 +20,16 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_compile_options(fuzz_mocap_text PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
   target_link_options(fuzz_mocap_text PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_mocap_text PRIVATE manikin)
+  # The live stream's datagram decoder (JSON and binary), with the encoders' round trip:
+  #   build-fuzz/fuzz/fuzz_mocap_datagram -max_len=4096 -max_total_time=180 CORPUS
+  add_executable(fuzz_mocap_datagram fuzz_mocap_datagram.cpp ${CMAKE_SOURCE_DIR}/src/mocap/stream.cpp)
+  target_compile_options(fuzz_mocap_datagram PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_mocap_datagram PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_mocap_datagram PRIVATE manikin_mocap Boost::headers nlohmann_json::nlohmann_json)
+  # The marker mapping reader (seed it with the shipped mappings: manikin mapping NAME > f.yaml):
+  #   build-fuzz/fuzz/fuzz_mapping -max_len=4096 -max_total_time=180 CORPUS
+  add_executable(fuzz_mapping fuzz_mapping.cpp ${CMAKE_SOURCE_DIR}/src/io/mocap_mapping.cpp)
+  target_compile_options(fuzz_mapping PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_mapping PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_mapping PRIVATE manikin)
 endif()

@@ -229,7 +229,8 @@ TEST(RetargetShared, Arm26ElbowFlexes) {
     EXPECT_LT(std::abs(q[flex] - motion.postures.front()[flex]) / kDeg, 5.0);
     EXPECT_LT(std::abs(q[abd] - motion.postures.front()[abd]) / kDeg, 5.0);
   }
-  for (double r : motion.rms) EXPECT_LT(r, 0.01);
+  // arm26's elbow axis is not the manikin's (its carrying angle): about 1 cm at 90 deg.
+  for (double r : motion.rms) EXPECT_LT(r, 0.015);
 }
 
 TEST(RetargetShared, ViconUpperLimbFitsWithinTwoCentimetres) {

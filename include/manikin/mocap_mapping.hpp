@@ -19,7 +19,8 @@ MarkerMapping parse_marker_mapping(const std::string& text, const std::string& f
 
 // The shipped mappings: "vicon_upper_limb" (the upper-limb marker set of the shared Vicon
 // recording), "arm26" (OpenSim's arm26 model markers), "cmu_bvh" (the CMU BVH skeleton),
-// "upper_body_13" (13 markers on the trunk, head and arms, like the design paper's).
+// "upper_body_13" (13 markers on the trunk, head and arms, like the design paper's),
+// "cluster_triads" (three markers per segment, as the C3D sample gait trial's).
 const std::vector<std::string>& builtin_marker_mappings();
 // The YAML text of a shipped mapping; throws InputError naming the known ones otherwise.
 const std::string& builtin_marker_mapping_yaml(const std::string& name);

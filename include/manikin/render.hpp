@@ -1,10 +1,13 @@
 // Pictures of a planned motion as SVG, like the design paper's figures: obstacles, target,
 // the arm at regular waypoints, the end-effector trace and the stall points. A planar robot
-// gets one top view; a spatial one three orthographic views (top, front, side).
+// gets one top view; a spatial one three orthographic views (top, front, side). A retargeted
+// motion-capture recording gets its own picture (render_mocap_svg).
 #pragma once
 
 #include "manikin/plan.hpp"
+#include "manikin/retarget.hpp"
 
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -32,6 +35,24 @@ struct SvgOptions {
 
 std::string render_svg(const CollisionModel& world, const PlanProblem& problem,
                        const PlanResult& result, const SvgOptions& options = {});
+
+// A retargeted motion (retarget.hpp) as SVG: three orthographic views of the manikin at
+// evenly spaced frames (the earlier ones faded), the measured markers as dots and, when
+// `model_points` is given, the points of the body they were fitted to (small x) with a
+// thin line between each pair; below them, the per-frame marker RMS (mm) over time and each
+// marker's RMS over the trial. Views for a body that faces +x with y to its left and z up: top
+// (from above, x-y), front (from +x, looking at the face: y-z) and side (from its right, -y:
+// x-z).
+struct MocapSvgOptions {
+  int frames = 6;                // postures drawn, evenly spaced, first and last included
+  double view_size_px = 340.0;   // size of one view
+  std::string title;             // empty: the recording's name
+  std::string subtitle;          // a line under the title (empty: frames, rate, RMS)
+  // Where the mapping's points sit on the body at a posture (MarkerIk::model_points); empty:
+  // the model's points are not drawn.
+  std::function<std::vector<Vec3>(const VecX&)> model_points;
+};
+std::string render_mocap_svg(const Robot& robot, const MocapMotion& motion, const MocapSvgOptions& options = {});
 
 // A line (or step) chart as a standalone <svg> element: axes with ticks, a legend, optional
 // vertical marks (e.g. where each task starts).

@@ -61,6 +61,10 @@ MarkerBinding bind_markers(const MarkerTrajectory& markers, const MarkerMapping&
 // A BVH motion's joint and end-site positions as a marker trajectory (labels = joint names,
 // end sites "<parent>_end"), in the file's unit times `scale` read as metres.
 MarkerTrajectory bvh_as_markers(const BvhMotion& motion, double scale);
+// The BVH unit (m per file unit) to read `motion` with: the mapping's scale when the skeleton
+// is then a person's height (0.9 to 2.3 m at the first frame), else the usual unit (m, cm,
+// mm, inch, CMU's 0.056444 m) that makes it one; `note` (may be null) says why it changed.
+double bvh_scale(const BvhMotion& motion, const MarkerMapping& mapping, std::string* note = nullptr);
 
 struct RetargetOptions {
   std::vector<int> dofs;       // the joints the IK moves (empty: the mapping's joints)

@@ -24,7 +24,7 @@ namespace {
 
 using namespace yaml_io;
 
-const std::vector<std::string> kMappingNames = {"vicon_upper_limb", "arm26", "cmu_bvh", "upper_body_13"};
+const std::vector<std::string> kMappingNames = {"vicon_upper_limb", "arm26", "cmu_bvh", "upper_body_13", "cluster_triads"};
 
 const std::map<std::string, std::string>& builtin_texts() {
   static const std::map<std::string, std::string> texts = {
@@ -101,6 +101,56 @@ markers:
   - {marker: RightElbow, frame: r_elbow, offset: [0, 0, 0]}
   - {marker: LeftWrist, frame: l_wrist, offset: [0, 0, 0]}
   - {marker: RightWrist, frame: r_wrist, offset: [0, 0, 0]}
+)"},
+      {"cluster_triads", R"(# Clusters of three markers per segment, as in the C3D format's sample gait trial (Sample02:
+# RFT/LFT feet, RSK/LSK shanks, RTH/LTH thighs, RPV pelvis, RTA trunk, RAR/LAR upper arms,
+# RFA/LFA forearms, numbered 1-3). A cluster sits on its segment wherever it was strapped, so
+# these offsets are only a start for the first frame: fit the member (manikin retarget --fit),
+# which places every marker on the subject. Lab: z up, the subject walking along +y.
+name: cluster_triads
+axes: {forward: y, left: -x, up: z}
+units: mm
+reference_stature: 1750 mm
+root: free
+posture: standing
+joints: [torso, right_arm, left_arm, right_leg, left_leg]
+markers:
+  - {marker: RPV1, frame: pelvis, offset: [-60, -60, 90]}
+  - {marker: RPV2, frame: pelvis, offset: [20, -130, 60]}
+  - {marker: RPV3, frame: pelvis, offset: [-60, -100, 20]}
+  - {marker: RTA1, frame: torso_top, offset: [-100, -30, -20]}
+  - {marker: RTA2, frame: torso_top, offset: [-100, 30, -60]}
+  - {marker: RTA3, frame: torso_top, offset: [-100, -50, -110]}
+  - {marker: RTH1, frame: r_hip, offset: [20, -80, -130]}
+  - {marker: RTH2, frame: r_hip, offset: [50, -80, -200]}
+  - {marker: RTH3, frame: r_hip, offset: [0, -80, -250]}
+  - {marker: LTH1, frame: l_hip, offset: [20, 80, -130]}
+  - {marker: LTH2, frame: l_hip, offset: [50, 80, -200]}
+  - {marker: LTH3, frame: l_hip, offset: [0, 80, -250]}
+  - {marker: RSK1, frame: r_knee, offset: [20, -60, -100]}
+  - {marker: RSK2, frame: r_knee, offset: [20, -60, -220]}
+  - {marker: RSK3, frame: r_knee, offset: [-30, -60, -160]}
+  - {marker: LSK1, frame: l_knee, offset: [20, 60, -100]}
+  - {marker: LSK2, frame: l_knee, offset: [20, 60, -220]}
+  - {marker: LSK3, frame: l_knee, offset: [-30, 60, -160]}
+  - {marker: RFT1, frame: r_ankle, offset: [60, -30, -20]}
+  - {marker: RFT2, frame: r_ankle, offset: [130, -20, -40]}
+  - {marker: RFT3, frame: r_ankle, offset: [100, 20, -50]}
+  - {marker: LFT1, frame: l_ankle, offset: [60, 30, -20]}
+  - {marker: LFT2, frame: l_ankle, offset: [130, 20, -40]}
+  - {marker: LFT3, frame: l_ankle, offset: [100, -20, -50]}
+  - {marker: RAR1, frame: r_shoulder, offset: [0, -50, -100]}
+  - {marker: RAR2, frame: r_shoulder, offset: [30, -50, -160]}
+  - {marker: RAR3, frame: r_shoulder, offset: [-30, -50, -200]}
+  - {marker: LAR1, frame: l_shoulder, offset: [0, 50, -100]}
+  - {marker: LAR2, frame: l_shoulder, offset: [30, 50, -160]}
+  - {marker: LAR3, frame: l_shoulder, offset: [-30, 50, -200]}
+  - {marker: RFA1, frame: r_forearm_pronation, offset: [0, -40, 150]}
+  - {marker: RFA2, frame: r_forearm_pronation, offset: [30, -30, 100]}
+  - {marker: RFA3, frame: r_forearm_pronation, offset: [-30, -30, 60]}
+  - {marker: LFA1, frame: l_forearm_pronation, offset: [0, 40, 150]}
+  - {marker: LFA2, frame: l_forearm_pronation, offset: [30, 30, 100]}
+  - {marker: LFA3, frame: l_forearm_pronation, offset: [-30, 30, 60]}
 )"},
       {"upper_body_13", R"(# 13 markers on the head, trunk and arms, like the design paper's motion-capture agent
 # (8 cameras, 13 markers, 25 Hz): three on the head, two on the trunk, the acromions, and per

@@ -66,7 +66,9 @@ MocapGuide read_mocap_guide(const Context& ctx, const YAML::Node& n, const std::
   try {
     if (ext == ".bvh") {
       if (!m.has("mapping")) g.mapping = builtin_marker_mapping("cmu_bvh");
-      g.recording = bvh_as_markers(read_bvh(full.string()), g.mapping.scale);
+      const BvhMotion motion = read_bvh(full.string());
+      g.mapping.scale = bvh_scale(motion, g.mapping);
+      g.recording = bvh_as_markers(motion, g.mapping.scale);
     } else {
       g.recording = ext == ".trc" ? read_trc(full.string()) : read_c3d(full.string());
       if (!m.has("mapping")) g.mapping = guess_marker_mapping(g.recording, false);

@@ -128,6 +128,40 @@ MarkerTrajectory bvh_as_markers(const BvhMotion& motion, double scale) {
   return t;
 }
 
+double bvh_scale(const BvhMotion& motion, const MarkerMapping& mapping, std::string* note) {
+  if (motion.frame_count() == 0) return mapping.scale;
+  // The skeleton's height at the first frame along the mapping's up axis, in file units.
+  const Vec3 up = mapping.lab_to_world.row(2).transpose();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& p : bvh_joint_positions(motion, 0)) {
+    const double h = up.dot(p);
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+  }
+  const double height = hi - lo;
+  if (!(height > 0)) return mapping.scale;
+  const auto plausible = [](double m) { return m >= 0.9 && m <= 2.3; };
+  if (plausible(height * mapping.scale)) return mapping.scale;
+  // The units BVH exporters use: m, cm, mm, inches, the CMU library's 0.056444 m.
+  double best = mapping.scale, best_err = std::numeric_limits<double>::infinity();
+  for (const double unit : {1.0, 0.01, 0.001, 0.0254, 0.056444}) {
+    const double err = std::abs(std::log(height * unit / 1.6));
+    if (plausible(height * unit) && err < best_err) {
+      best = unit;
+      best_err = err;
+    }
+  }
+  if (note) {
+    std::ostringstream n;
+    n << "the skeleton is " << shortest_number(height * mapping.scale) << " m tall at the mapping's scale of "
+      << shortest_number(mapping.scale) << " m per unit";
+    if (best != mapping.scale) n << ": read at " << shortest_number(best) << " m per unit instead (" << shortest_number(height * best) << " m tall)";
+    else n << ", and no usual unit makes it a person's height";
+    *note = n.str();
+  }
+  return best;
+}
+
 std::vector<int> mapping_dofs(const Robot& robot, const MarkerMapping& mapping) {
   const KinematicModel& model = robot.model;
   std::set<int> dofs;
@@ -485,7 +519,17 @@ Member scaled_member(const Member& start, const Eigen::Matrix<double, kFitCount,
     if (predicted.value(me) > 0 && start.value(me) > 0) m.value(me) *= start.value(me) / predicted.value(me);
   }
   m.weight = start.weight;
-  for (int i = 1; i < kFitCount; ++i) m.value(kFitParameters[i].measure) *= k[i];
+  // A segment's factor is on the start's own value, so that the stature moves only what the
+  // segment factors do not (otherwise the two trade freely and the stature drifts).
+  const Member start_full = [&] {
+    Member f = member_at_stature(start.sex, start.stature);
+    for (int i = 0; i < kMeasureCount; ++i) {
+      const Measure me = static_cast<Measure>(i);
+      if (start.value(me) > 0) f.value(me) = start.value(me);
+    }
+    return f;
+  }();
+  for (int i = 1; i < kFitCount; ++i) m.value(kFitParameters[i].measure) = start_full.value(kFitParameters[i].measure) * k[i];
   return m;
 }
 
@@ -513,14 +557,25 @@ MemberFit fit_member(const MarkerTrajectory& recording, const MarkerMapping& map
   solve_options.max_iterations = std::max(options.max_iterations, 100);
   // The residual vector on member k: the static frame solved from scratch (a fit compares
   // bodies, so no warm start from another body's answer).
+  // Plus a weak prior: each factor's departure from the survey's prediction costs 2 cm per
+  // unit (a 10 % change weighs as 2 mm of residual), so a measure the markers barely see (the
+  // stature from three arm markers) stays near the prediction instead of drifting to a bound.
+  constexpr double kPrior = 0.02;
+  // The offsets stay those of the starting member during the fit: skin markers do not grow
+  // with the body, and offsets that scale with the stature would let it trade with them.
+  MarkerMapping fixed_offsets = mapping;
+  if (mapping.reference_stature > 0)
+    for (MarkerPoint& p : fixed_offsets.points) p.offset *= start.stature / mapping.reference_stature;
+  fixed_offsets.reference_stature = 0.0;
   auto residuals = [&](const Eigen::Matrix<double, kFitCount, 1>& k, double* rms) {
     const Member m = scaled_member(start, k);
     const Robot robot = make_manikin(m);
-    MarkerIk ik(robot, mapping, m, solve_options);
+    MarkerIk ik(robot, fixed_offsets, m, solve_options);
     const MarkerIk::Solution& s = ik.solve(frame);
     if (rms) *rms = s.rms;
-    VecX r(static_cast<Eigen::Index>(frame.size()));
+    VecX r(static_cast<Eigen::Index>(frame.size() + kFitCount));
     for (std::size_t i = 0; i < frame.size(); ++i) r[static_cast<Eigen::Index>(i)] = std::isfinite(s.residuals[i]) ? s.residuals[i] : 0.0;
+    for (int i = 0; i < kFitCount; ++i) r[static_cast<Eigen::Index>(frame.size()) + i] = kPrior * (k[i] - 1.0);
     return r;
   };
 
@@ -533,7 +588,8 @@ MemberFit fit_member(const MarkerTrajectory& recording, const MarkerMapping& map
   for (int i = 0; i < kFitCount; ++i) {
     Eigen::Matrix<double, kFitCount, 1> kk = k;
     kk[i] *= 1.05;
-    if ((residuals(kk, nullptr) - r).cwiseAbs().maxCoeff() >= 1e-3) active.push_back(i);
+    const auto markers_only = static_cast<Eigen::Index>(frame.size());
+    if ((residuals(kk, nullptr) - r).head(markers_only).cwiseAbs().maxCoeff() >= 1e-3) active.push_back(i);
   }
   double rms = fit.rms_before;
   for (int outer = 0; outer < 12 && !active.empty(); ++outer) {
@@ -549,15 +605,24 @@ MemberFit fit_member(const MarkerTrajectory& recording, const MarkerMapping& map
     MatX A = Jk.transpose() * Jk;
     A.diagonal().array() += 1e-4;
     const VecX step = -A.ldlt().solve(Jk.transpose() * r);
-    Eigen::Matrix<double, kFitCount, 1> kn = k;
-    for (std::size_t a = 0; a < active.size(); ++a)
-      kn[active[a]] = std::clamp(k[active[a]] + step[static_cast<Eigen::Index>(a)], 0.7, 1.4);
-    double rms_new = 0.0;
-    const VecX rn = residuals(kn, &rms_new);
-    if (!(rms_new < rms - 1e-6)) break;
-    k = kn;
-    r = rn;
-    rms = rms_new;
+    // The step, or a half or a quarter of it: the residuals come from a solve per body, so
+    // their finite-difference slope is rough.
+    bool improved = false;
+    for (double frac : {1.0, 0.5, 0.25}) {
+      Eigen::Matrix<double, kFitCount, 1> kn = k;
+      for (std::size_t a = 0; a < active.size(); ++a)
+        kn[active[a]] = std::clamp(k[active[a]] + frac * step[static_cast<Eigen::Index>(a)], 0.7, 1.4);
+      double rms_new = 0.0;
+      const VecX rn = residuals(kn, &rms_new);
+      if (rn.squaredNorm() < r.squaredNorm() - 1e-12) {
+        k = kn;
+        r = rn;
+        rms = rms_new;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved) break;
   }
   fit.member = scaled_member(start, k);
   fit.rms_after = rms;

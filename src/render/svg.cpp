@@ -20,12 +20,15 @@
 // view_scale, stats_line, layout_views, page_width), the legend (legend_items, place_legend),
 // then the page: draw_page_header, one draw_view per view (draw_view_header, draw_grid,
 // draw_scene, draw_robot, draw_front_outlines, draw_path, draw_targets, draw_stalls,
-// draw_axes) and draw_legend.
+// draw_axes) and draw_legend. The helpers the motion-capture picture (mocap_svg.cpp) shares
+// are declared in svg_internal.hpp and defined first, in namespace svg_internal.
 #include "manikin/render.hpp"
 
 #include "manikin/kinematics.hpp"
 #include "manikin/robot.hpp"
 #include "manikin/scene.hpp"
+
+#include "svg_internal.hpp"
 
 #include <algorithm>
 #include <array>
@@ -40,9 +43,10 @@
 #include <vector>
 
 namespace manikin {
-namespace {
 
-using Vec2 = Eigen::Vector2d;
+// ==== shared with mocap_svg.cpp (svg_internal.hpp) ========================================
+
+namespace svg_internal {
 
 // ---- text ---------------------------------------------------------------------------------
 
@@ -71,14 +75,6 @@ void path_cmd(std::string& d, char c, double x, double y) {
   path_cmd(d, c, x);
   d += ',';
   d += num(y);
-}
-
-// printf-style formatting for labels.
-template <typename... Args>
-std::string fmt(const char* format, Args... args) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, format, args...);
-  return buf;
 }
 
 // Text content and attribute values: XML's five special characters escaped, control
@@ -111,9 +107,6 @@ double text_width(std::string_view text, double font_px) {
 
 // ---- colour -------------------------------------------------------------------------------
 
-struct Rgb {
-  double r, g, b;
-};
 Rgb mix(const Rgb& a, const Rgb& b, double t) {
   return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
 }
@@ -122,46 +115,11 @@ std::string hex(const Rgb& c) {
   return fmt("#%02x%02x%02x", byte(c.r), byte(c.g), byte(c.b));
 }
 
-// The arm's colour goes from blue (start) through teal to amber (end); stalls are red and the
-// target purple, so that neither is mistaken for a posture.
-const Rgb kStartColour{0.16, 0.35, 0.72};  // blue
-const Rgb kMidColour{0.09, 0.58, 0.56};    // teal
-const Rgb kEndColour{0.87, 0.52, 0.08};    // amber
 Rgb ramp(double t) {
   return t < 0.5 ? mix(kStartColour, kMidColour, 2 * t) : mix(kMidColour, kEndColour, 2 * t - 1);
 }
-const Rgb kWhite{1, 1, 1};
-const Rgb kBlack{0, 0, 0};
-const char* kStallColour = "#d62728";
-const char* kTargetColour = "#8e24aa";
-const char* kTraceColour = "#222222";
-const char* kObstacleFill = "#c8ccd4";
-// Obstacles at different depths in a view are shaded from darker (far) to lighter (near), so
-// that one in front of another stays visible and the depth order reads at a glance.
-const Rgb kObstacleFar{0.70, 0.73, 0.77};
-const Rgb kObstacleNear{0.87, 0.88, 0.91};
-const char* kObstacleStroke = "#5b6372";
-const char* kFont = "Helvetica, Arial, sans-serif";
 
 // ---- geometry -----------------------------------------------------------------------------
-
-bool finite(const Vec3& p) { return p.allFinite(); }
-
-struct Box3 {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
-  void add(const Vec3& p, double r = 0.0) {
-    if (!finite(p) || !std::isfinite(r)) return;
-    lo = lo.cwiseMin(p - Vec3::Constant(r));
-    hi = hi.cwiseMax(p + Vec3::Constant(r));
-  }
-  void add(const Box3& b) {
-    if (b.empty()) return;
-    lo = lo.cwiseMin(b.lo);
-    hi = hi.cwiseMax(b.hi);
-  }
-  bool empty() const { return !(lo.array() <= hi.array()).all(); }
-};
 
 double cross2(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -211,6 +169,301 @@ std::string cm_label(double metres, double spacing) {
   return s;
 }
 
+// ---- one view -----------------------------------------------------------------------------
+
+const char* axis_name(int i) { return i == 0 ? "x" : i == 1 ? "y" : "z"; }
+
+std::string points_attr(const std::vector<Vec2>& pts) {
+  std::string s;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (i) s += ' ';
+    s += num(pts[i].x()) + "," + num(pts[i].y());
+  }
+  return s;
+}
+
+void draw_posture(std::string& out, const View& view, const Robot& robot, const PostureDraw& pd) {
+  const Rgb fill_c = pd.role == "waypoint" ? pd.colour : mix(pd.colour, kWhite, 0.30);
+  const Rgb line_c = mix(pd.colour, kBlack, 0.35);
+  const std::string fill = hex(fill_c), line = hex(line_c);
+  out += "<g class=\"posture " + pd.role + "\"";
+  if (pd.opacity < 1.0) out += " opacity=\"" + fmt("%.2f", pd.opacity) + "\"";
+  out += ">\n";
+
+  // Links, farthest from the viewer first, so that nearer links overlap farther ones.
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t i = 0; i < robot.links.size(); ++i) {
+    const LinkShape& L = robot.links[i];
+    if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
+    const Frame& F = pd.frames[L.frame];
+    const Vec3 c = L.kind == LinkShape::Kind::capsule ? F.apply(0.5 * (L.a + L.b)) : F.apply(L.a);
+    order.emplace_back(view.depth(c), i);
+  }
+  std::stable_sort(order.begin(), order.end());
+
+  for (const auto& [depth, i] : order) {
+    const LinkShape& L = robot.links[i];
+    const Frame& F = pd.frames[L.frame];
+    switch (L.kind) {
+      case LinkShape::Kind::capsule: {
+        const Vec3 a = F.apply(L.a), b = F.apply(L.b);
+        if (!finite(a) || !finite(b)) break;
+        const Vec2 pa = view.px(a), pb = view.px(b);
+        const double w = 2.0 * L.radius * view.s;
+        const std::string coords = "x1=\"" + num(pa.x()) + "\" y1=\"" + num(pa.y()) + "\" x2=\"" + num(pb.x()) +
+                                   "\" y2=\"" + num(pb.y()) + "\"";
+        if (w < 2.0) {
+          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"2\" stroke-linecap=\"round\"/>\n";
+        } else {
+          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"" + num(w + 2.0) +
+                 "\" stroke-linecap=\"round\"/>";
+          out += "<line " + coords + " stroke=\"" + fill + "\" stroke-width=\"" + num(w) +
+                 "\" stroke-linecap=\"round\"/>\n";
+        }
+        break;
+      }
+      case LinkShape::Kind::box: {
+        std::vector<Vec2> pts;
+        for (int k = 0; k < 8; ++k) {
+          const Vec3 corner = L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(),
+                                               (k & 2) ? L.size.y() : -L.size.y(),
+                                               (k & 4) ? L.size.z() : -L.size.z());
+          const Vec3 w = F.apply(corner);
+          if (finite(w)) pts.push_back(view.px(w));
+        }
+        const std::vector<Vec2> hull = convex_hull(pts);
+        if (hull.size() < 2) break;
+        out += "<polygon points=\"" + points_attr(hull) + "\" fill=\"" + fill + "\" stroke=\"" + line +
+               "\" stroke-width=\"1.2\" stroke-linejoin=\"round\"/>\n";
+        break;
+      }
+      case LinkShape::Kind::sphere: {
+        const Vec3 c = F.apply(L.a);
+        if (!finite(c)) break;
+        const Vec2 p = view.px(c);
+        out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" +
+               num(std::max(L.radius * view.s, 1.0)) + "\" fill=\"" + fill + "\" stroke=\"" + line +
+               "\" stroke-width=\"1.2\"/>\n";
+        break;
+      }
+    }
+  }
+
+  // Joints: small open circles at the origin of every moving frame.
+  const KinematicModel& model = robot.model;
+  for (int j = 0; j < model.num_frames() && j < static_cast<int>(pd.frames.size()); ++j) {
+    if (model.dof_of_frame(j) < 0) continue;
+    const Vec3& o = pd.frames[j].p;
+    if (!finite(o)) continue;
+    const Vec2 p = view.px(o);
+    out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"2.4\" fill=\"#ffffff\" stroke=\"" +
+           line + "\" stroke-width=\"1\"/>";
+  }
+  out += "\n</g>\n";
+}
+
+// The frame origins and link shapes of one posture.
+void add_posture(Box3& box, const Robot& robot, const std::vector<Frame>& frames) {
+  for (const Frame& F : frames) box.add(F.p);
+  for (const LinkShape& L : robot.links) {
+    if (L.frame < 0 || L.frame >= static_cast<int>(frames.size())) continue;
+    const Frame& F = frames[L.frame];
+    switch (L.kind) {
+      case LinkShape::Kind::capsule: box.add(F.apply(L.a), L.radius); box.add(F.apply(L.b), L.radius); break;
+      case LinkShape::Kind::sphere: box.add(F.apply(L.a), L.radius); break;
+      case LinkShape::Kind::box:
+        for (int k = 0; k < 8; ++k)
+          box.add(F.apply(L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(), (k & 2) ? L.size.y() : -L.size.y(),
+                                           (k & 4) ? L.size.z() : -L.size.z())));
+        break;
+    }
+  }
+}
+
+// ---- views and layout ---------------------------------------------------------------------
+
+Scale view_scale(const std::vector<View>& views, const Box3& window, double view_size_px) {
+  double extent = 0.0;
+  for (const View& v : views)
+    extent = std::max({extent, window.hi[v.u] - window.lo[v.u], window.hi[v.v] - window.lo[v.v]});
+  if (!(extent > 1e-6)) extent = 0.1;
+  const double view_px = std::max(view_size_px, 120.0);
+  Scale sc;
+  sc.s = (view_px - 2 * kInner) / extent;  // px per m, the same in every view
+  sc.tick = nice_round(extent / 5.0);
+  return sc;
+}
+
+// Places the views side by side in one row (each frame large enough for its content and its
+// header, the content centred).
+Row layout_views(std::vector<View>& views, const Box3& window, const Scale& sc) {
+  const double s = sc.s, tick = sc.tick;
+  double x = kMargin;
+  double row_h = 0.0;
+  for (View& v : views) {
+    double ulo = window.lo[v.u], uhi = window.hi[v.u], vlo = window.lo[v.v], vhi = window.hi[v.v];
+    // centre content in frames made larger than it for the labels
+    const double cw = (uhi - ulo) * s + 2 * kInner, ch = (vhi - vlo) * s + 2 * kInner;
+    // room above the frame for the view's name and the scale bar
+    const double header_w = text_width(v.label, 12) + 24 + tick * s + 8 + text_width(cm_label(tick, tick) + " cm", 11);
+    v.fw = std::max({cw, kMinFrameW, header_w});
+    v.fh = std::max(ch, kMinFrameH);
+    v.s = s;
+    const double uc = 0.5 * (ulo + uhi), vc = 0.5 * (vlo + vhi);
+    v.u0 = uc - 0.5 * v.fw / s;
+    v.u1 = uc + 0.5 * v.fw / s;
+    v.v1 = vc + 0.5 * v.fh / s;
+    v.v0 = vc - 0.5 * v.fh / s;
+    v.x = x;
+    v.y = kMargin + kTitleH;
+    v.fx = x + kLeftStrip;
+    v.fy = v.y + kTopStrip;
+    v.panel_w = kLeftStrip + v.fw;
+    v.panel_h = kTopStrip + v.fh + kBottomStrip;
+    x += v.panel_w + kGap;
+    row_h = std::max(row_h, v.panel_h);
+  }
+  return {x - kGap - kMargin, row_h};
+}
+
+// The page's width: the panels or the title and stats, whichever is wider; the panels are
+// centred if the text is wider.
+double page_width(std::vector<View>& views, double panels_w, const std::string& title, const std::string& stats) {
+  const double width = std::max({panels_w, text_width(title, kTitleFont) * 1.05, text_width(stats, kStatsFont)}) + 2 * kMargin;
+  const double shift = 0.5 * (width - 2 * kMargin - panels_w);
+  for (View& v : views) {
+    v.x += shift;
+    v.fx += shift;
+  }
+  return width;
+}
+
+// ---- legend --------------------------------------------------------------------------------
+
+// The legend flowed into rows of the page's width; positions relative to the legend's top.
+std::vector<Placed> place_legend(const std::vector<LegendItem>& legend, double width) {
+  std::vector<Placed> placed;
+  double lx = kMargin, ly = 0.0;
+  for (const LegendItem& it : legend) {
+    const double w = kSwatchW + 6 + text_width(it.label, kLegendFont);
+    if (lx > kMargin && lx + w > width - kMargin) {
+      lx = kMargin;
+      ly += kLegendRowH;
+    }
+    placed.push_back({lx, ly});
+    lx += w + kItemGap;
+  }
+  return placed;
+}
+
+// ---- emitting ------------------------------------------------------------------------------
+
+// The <svg> element's start: size, title, description, one clip path per view, background,
+// title and stats lines.
+void draw_page_header(std::string& out, double width, double height, const std::string& title, const std::string& stats,
+                      const std::vector<View>& views, const std::string& uid) {
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num(width) + "\" height=\"" +
+         num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"" + kFont +
+         "\">\n";
+  out += "<title>" + escape(title) + "</title>\n";
+  out += "<desc>" + escape(stats) + ". Drawn by manikin.</desc>\n";
+  out += "<defs>\n";
+  for (const View& v : views)
+    out += "<clipPath id=\"clip-" + v.key + "-" + uid + "\"><rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) +
+           "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) + "\"/></clipPath>\n";
+  out += "</defs>\n";
+  out += "<rect x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) + "\" fill=\"#ffffff\"/>\n";
+  out += "<text class=\"title\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 14) + "\" font-size=\"" +
+         num(kTitleFont) + "\" font-weight=\"bold\" fill=\"#111111\">" + escape(title) + "</text>\n";
+  out += "<text class=\"stats\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 33) + "\" font-size=\"" +
+         num(kStatsFont) + "\" fill=\"#333333\">" + escape(stats) + "</text>\n";
+}
+
+// The view's name and scale bar above its frame, and the frame's white background.
+void draw_view_header(std::string& out, const View& v, double tick) {
+  out += "<text x=\"" + num(v.fx) + "\" y=\"" + num(v.fy - 8) + "\" font-size=\"12\" font-weight=\"bold\" fill=\"#222222\">" +
+         escape(v.label) + "</text>\n";
+  {
+    const double bar = tick * v.s;
+    const double bx1 = v.fx + v.fw, bx0 = bx1 - bar, by = v.fy - 9;
+    out += "<g class=\"scale-bar\"><path d=\"M" + num(bx0) + "," + num(by - 3) + "V" + num(by + 3) + "M" + num(bx0) + "," +
+           num(by) + "H" + num(bx1) + "M" + num(bx1) + "," + num(by - 3) + "V" + num(by + 3) +
+           "\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/>";
+    out += "<text x=\"" + num(bx0 - 5) + "\" y=\"" + num(by + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#222222\">" +
+           cm_label(tick, tick) + " cm</text></g>\n";
+  }
+  out += "<rect class=\"frame\" x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" +
+         num(v.fh) + "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
+}
+
+// A faint grid at the tick spacing.
+void draw_grid(std::string& out, const View& v, double tick) {
+  const double s = v.s;
+  std::string d;
+  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+    const double px = v.fx + (k * tick - v.u0) * s;
+    path_cmd(d, 'M', px, v.fy);
+    path_cmd(d, 'V', v.fy + v.fh);
+  }
+  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+    const double py = v.fy + (v.v1 - k * tick) * s;
+    path_cmd(d, 'M', v.fx, py);
+    path_cmd(d, 'H', v.fx + v.fw);
+  }
+  if (!d.empty()) out += "<path class=\"grid\" d=\"" + d + "\" fill=\"none\" stroke=\"#e6e8ec\" stroke-width=\"1\"/>\n";
+}
+
+// The frame's outline, its ticks and tick labels (cm), the axis names.
+void draw_axes(std::string& out, const View& v, double tick) {
+  const double s = v.s;
+  out += "<rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) +
+         "\" fill=\"none\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+  std::string d, labels;
+  const double yb = v.fy + v.fh;
+  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
+    const double px = v.fx + (k * tick - v.u0) * s;
+    path_cmd(d, 'M', px, yb);
+    d += "v4";
+    labels += "<text x=\"" + num(px) + "\" y=\"" + num(yb + 15) + "\" text-anchor=\"middle\">" +
+              cm_label(k * tick, tick) + "</text>";
+  }
+  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
+    const double py = v.fy + (v.v1 - k * tick) * s;
+    path_cmd(d, 'M', v.fx, py);
+    d += "h-4";
+    labels += "<text x=\"" + num(v.fx - 6) + "\" y=\"" + num(py + 3.5) + "\" text-anchor=\"end\">" +
+              cm_label(k * tick, tick) + "</text>";
+  }
+  out += "<path d=\"" + d + "\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
+  out += "<g class=\"ticks\" font-size=\"10\" fill=\"#444444\">" + labels + "</g>\n";
+  const double ax = v.fx + 0.5 * v.fw, ay = yb + 31;
+  out += "<text x=\"" + num(ax) + "\" y=\"" + num(ay) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\">" +
+         std::string(axis_name(v.u)) + " (cm)</text>\n";
+  const double lx = v.fx - 34, ly = v.fy + 0.5 * v.fh;
+  out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\" transform=\"rotate(-90 " +
+         num(lx) + " " + num(ly) + ")\">" + std::string(axis_name(v.v)) + " (cm)</text>\n";
+}
+
+// An id suffix so that several pictures inlined in one HTML page keep their clip paths apart.
+std::string picture_uid(const std::string& title, const std::string& stats, double width, double height) {
+  std::uint32_t h = 2166136261u;
+  auto hash = [&h](std::string_view sv) {
+    for (unsigned char c : sv) h = (h ^ c) * 16777619u;
+  };
+  hash(title);
+  hash(stats);
+  hash(num(width) + num(height));
+  return fmt("%08x", h);
+}
+
+}  // namespace svg_internal
+
+// ==== the planner's picture ===============================================================
+
+namespace {
+
+using namespace svg_internal;
+
 std::string distance_label(double metres) {
   if (!std::isfinite(metres)) return "n/a";
   if (std::abs(metres) < 1e-5) return "< 0.01 mm";
@@ -238,35 +491,7 @@ std::string number_list(std::vector<int> n) {
   return s;
 }
 
-// ---- one view -----------------------------------------------------------------------------
-
-struct View {
-  std::string key;   // "top", "front", "side"
-  std::string label; // "top view (x-y)"
-  int u = 0, v = 1;  // world axes drawn right and up
-  double toward = 1; // +1 when the viewer sits on the + side of the third axis, -1 otherwise
-  // layout (px)
-  double x = 0, y = 0;    // panel origin (top-left of its top strip)
-  double fx = 0, fy = 0;  // frame top-left
-  double fw = 0, fh = 0;  // frame size
-  double panel_w = 0, panel_h = 0;
-  // world window: u at the frame's left edge, v at its top edge; pixels per metre
-  double u0 = 0, v1 = 0, u1 = 0, v0 = 0, s = 1;
-
-  Vec2 px(const Vec3& p) const { return {fx + (p[u] - u0) * s, fy + (v1 - p[v]) * s}; }
-  // How near a point is to the viewer (larger: nearer); things are painted far to near.
-  double depth(const Vec3& p) const { return toward * p[3 - u - v]; }
-};
-
-const char* axis_name(int i) { return i == 0 ? "x" : i == 1 ? "y" : "z"; }
-
-// The arm at one posture: world frames after forward kinematics.
-struct PostureDraw {
-  std::vector<Frame> frames;
-  Rgb colour;
-  double opacity = 1.0;
-  std::string role;  // "start", "waypoint", "end"
-};
+// ---- obstacles -----------------------------------------------------------------------------
 
 // An obstacle's world triangles, computed once for all views.
 struct ObstacleDraw {
@@ -274,15 +499,6 @@ struct ObstacleDraw {
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 3>> triangles;
 };
-
-std::string points_attr(const std::vector<Vec2>& pts) {
-  std::string s;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    if (i) s += ' ';
-    s += num(pts[i].x()) + "," + num(pts[i].y());
-  }
-  return s;
-}
 
 // Obstacles are painted behind the arm. One that lies nearer to the viewer than the arm is
 // painted again after it as `outline_only`: its outline over the arm shows that the arm
@@ -379,86 +595,6 @@ void draw_obstacle(std::string& out, const View& view, const ObstacleDraw& od, c
     out += "<path d=\"" + outline + "\" fill=\"none\" stroke=\"" + kObstacleStroke +
            "\" stroke-width=\"1\" stroke-linecap=\"round\"/>";
   out += "</g>\n";
-}
-
-void draw_posture(std::string& out, const View& view, const Robot& robot, const PostureDraw& pd) {
-  const Rgb fill_c = pd.role == "waypoint" ? pd.colour : mix(pd.colour, kWhite, 0.30);
-  const Rgb line_c = mix(pd.colour, kBlack, 0.35);
-  const std::string fill = hex(fill_c), line = hex(line_c);
-  out += "<g class=\"posture " + pd.role + "\"";
-  if (pd.opacity < 1.0) out += " opacity=\"" + fmt("%.2f", pd.opacity) + "\"";
-  out += ">\n";
-
-  // Links, farthest from the viewer first, so that nearer links overlap farther ones.
-  std::vector<std::pair<double, size_t>> order;
-  for (size_t i = 0; i < robot.links.size(); ++i) {
-    const LinkShape& L = robot.links[i];
-    if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
-    const Frame& F = pd.frames[L.frame];
-    const Vec3 c = L.kind == LinkShape::Kind::capsule ? F.apply(0.5 * (L.a + L.b)) : F.apply(L.a);
-    order.emplace_back(view.depth(c), i);
-  }
-  std::stable_sort(order.begin(), order.end());
-
-  for (const auto& [depth, i] : order) {
-    const LinkShape& L = robot.links[i];
-    const Frame& F = pd.frames[L.frame];
-    switch (L.kind) {
-      case LinkShape::Kind::capsule: {
-        const Vec3 a = F.apply(L.a), b = F.apply(L.b);
-        if (!finite(a) || !finite(b)) break;
-        const Vec2 pa = view.px(a), pb = view.px(b);
-        const double w = 2.0 * L.radius * view.s;
-        const std::string coords = "x1=\"" + num(pa.x()) + "\" y1=\"" + num(pa.y()) + "\" x2=\"" + num(pb.x()) +
-                                   "\" y2=\"" + num(pb.y()) + "\"";
-        if (w < 2.0) {
-          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"2\" stroke-linecap=\"round\"/>\n";
-        } else {
-          out += "<line " + coords + " stroke=\"" + line + "\" stroke-width=\"" + num(w + 2.0) +
-                 "\" stroke-linecap=\"round\"/>";
-          out += "<line " + coords + " stroke=\"" + fill + "\" stroke-width=\"" + num(w) +
-                 "\" stroke-linecap=\"round\"/>\n";
-        }
-        break;
-      }
-      case LinkShape::Kind::box: {
-        std::vector<Vec2> pts;
-        for (int k = 0; k < 8; ++k) {
-          const Vec3 corner = L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(),
-                                               (k & 2) ? L.size.y() : -L.size.y(),
-                                               (k & 4) ? L.size.z() : -L.size.z());
-          const Vec3 w = F.apply(corner);
-          if (finite(w)) pts.push_back(view.px(w));
-        }
-        const std::vector<Vec2> hull = convex_hull(pts);
-        if (hull.size() < 2) break;
-        out += "<polygon points=\"" + points_attr(hull) + "\" fill=\"" + fill + "\" stroke=\"" + line +
-               "\" stroke-width=\"1.2\" stroke-linejoin=\"round\"/>\n";
-        break;
-      }
-      case LinkShape::Kind::sphere: {
-        const Vec3 c = F.apply(L.a);
-        if (!finite(c)) break;
-        const Vec2 p = view.px(c);
-        out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"" +
-               num(std::max(L.radius * view.s, 1.0)) + "\" fill=\"" + fill + "\" stroke=\"" + line +
-               "\" stroke-width=\"1.2\"/>\n";
-        break;
-      }
-    }
-  }
-
-  // Joints: small open circles at the origin of every moving frame.
-  const KinematicModel& model = robot.model;
-  for (int j = 0; j < model.num_frames() && j < static_cast<int>(pd.frames.size()); ++j) {
-    if (model.dof_of_frame(j) < 0) continue;
-    const Vec3& o = pd.frames[j].p;
-    if (!finite(o)) continue;
-    const Vec2 p = view.px(o);
-    out += "<circle cx=\"" + num(p.x()) + "\" cy=\"" + num(p.y()) + "\" r=\"2.4\" fill=\"#ffffff\" stroke=\"" +
-           line + "\" stroke-width=\"1\"/>";
-  }
-  out += "\n</g>\n";
 }
 
 // ---- what is drawn ------------------------------------------------------------------------
@@ -602,22 +738,7 @@ Picture what_is_drawn(const CollisionModel& world, const PlanProblem& problem, c
 // the eyes of a look), the stalls, the robot's base.
 Box3 focus_box(const Robot& robot, const Picture& picture) {
   Box3 focus;
-  for (const PostureDraw& pd : picture.postures) {
-    for (const Frame& F : pd.frames) focus.add(F.p);
-    for (const LinkShape& L : robot.links) {
-      if (L.frame < 0 || L.frame >= static_cast<int>(pd.frames.size())) continue;
-      const Frame& F = pd.frames[L.frame];
-      switch (L.kind) {
-        case LinkShape::Kind::capsule: focus.add(F.apply(L.a), L.radius); focus.add(F.apply(L.b), L.radius); break;
-        case LinkShape::Kind::sphere: focus.add(F.apply(L.a), L.radius); break;
-        case LinkShape::Kind::box:
-          for (int k = 0; k < 8; ++k)
-            focus.add(F.apply(L.a + 0.5 * Vec3((k & 1) ? L.size.x() : -L.size.x(), (k & 2) ? L.size.y() : -L.size.y(),
-                                               (k & 4) ? L.size.z() : -L.size.z())));
-          break;
-      }
-    }
-  }
+  for (const PostureDraw& pd : picture.postures) add_posture(focus, robot, pd.frames);
   for (const Vec3& p : picture.trace) focus.add(p);
   for (const SvgTarget& t : picture.targets) {
     focus.add(t.point, t.tolerance);
@@ -647,16 +768,7 @@ Box3 world_window(const Box3& focus, const std::vector<ObstacleDraw>& obstacles)
   return window;
 }
 
-// ---- views and layout ---------------------------------------------------------------------
-
-// Sizes of the page (px).
-constexpr double kInner = 14.0;  // between content and frame
-constexpr double kMinFrameW = 150.0, kMinFrameH = 90.0;
-constexpr double kLeftStrip = 46.0, kTopStrip = 24.0, kBottomStrip = 38.0, kGap = 18.0;
-constexpr double kMargin = 16.0;
-constexpr double kTitleFont = 15.0, kStatsFont = 11.5;
-constexpr double kTitleH = 46.0;
-constexpr double kLegendFont = 11.0, kSwatchW = 26.0, kItemGap = 18.0, kLegendRowH = 18.0;
+// ---- views ---------------------------------------------------------------------------------
 
 // One top view for a planar robot; three right-handed views otherwise: from above (+z), from
 // the front (-y, x to the right), from the side (+x, y to the right).
@@ -670,25 +782,6 @@ std::vector<View> choose_views(bool planar) {
     views.push_back({"side", "side view (y\u2013z)", 1, 2, +1});
   }
   return views;
-}
-
-// The common scale of the views: pixels per metre and the tick spacing (m, grid, ticks and
-// scale bar).
-struct Scale {
-  double s = 1.0;
-  double tick = 1.0;
-};
-
-Scale view_scale(const std::vector<View>& views, const Box3& window, const SvgOptions& options) {
-  double extent = 0.0;
-  for (const View& v : views)
-    extent = std::max({extent, window.hi[v.u] - window.lo[v.u], window.hi[v.v] - window.lo[v.v]});
-  if (!(extent > 1e-6)) extent = 0.1;
-  const double view_px = std::max(options.view_size_px, 120.0);
-  Scale sc;
-  sc.s = (view_px - 2 * kInner) / extent;  // px per m, the same in every view
-  sc.tick = nice_round(extent / 5.0);
-  return sc;
 }
 
 // The line under the title: status, iterations, step, tasks or the final distance or gaze,
@@ -718,63 +811,7 @@ std::string stats_line(const KinematicModel& model, const PlanProblem& problem, 
   return stats;
 }
 
-// The row of panels: its width and height (px).
-struct Row {
-  double width = 0.0, height = 0.0;
-};
-
-// Places the views side by side in one row (each frame large enough for its content and its
-// header, the content centred).
-Row layout_views(std::vector<View>& views, const Box3& window, const Scale& sc) {
-  const double s = sc.s, tick = sc.tick;
-  double x = kMargin;
-  double row_h = 0.0;
-  for (View& v : views) {
-    double ulo = window.lo[v.u], uhi = window.hi[v.u], vlo = window.lo[v.v], vhi = window.hi[v.v];
-    // centre content in frames made larger than it for the labels
-    const double cw = (uhi - ulo) * s + 2 * kInner, ch = (vhi - vlo) * s + 2 * kInner;
-    // room above the frame for the view's name and the scale bar
-    const double header_w = text_width(v.label, 12) + 24 + tick * s + 8 + text_width(cm_label(tick, tick) + " cm", 11);
-    v.fw = std::max({cw, kMinFrameW, header_w});
-    v.fh = std::max(ch, kMinFrameH);
-    v.s = s;
-    const double uc = 0.5 * (ulo + uhi), vc = 0.5 * (vlo + vhi);
-    v.u0 = uc - 0.5 * v.fw / s;
-    v.u1 = uc + 0.5 * v.fw / s;
-    v.v1 = vc + 0.5 * v.fh / s;
-    v.v0 = vc - 0.5 * v.fh / s;
-    v.x = x;
-    v.y = kMargin + kTitleH;
-    v.fx = x + kLeftStrip;
-    v.fy = v.y + kTopStrip;
-    v.panel_w = kLeftStrip + v.fw;
-    v.panel_h = kTopStrip + v.fh + kBottomStrip;
-    x += v.panel_w + kGap;
-    row_h = std::max(row_h, v.panel_h);
-  }
-  return {x - kGap - kMargin, row_h};
-}
-
-// The page's width: the panels or the title and stats, whichever is wider; the panels are
-// centred if the text is wider.
-double page_width(std::vector<View>& views, double panels_w, const std::string& title, const std::string& stats) {
-  const double width = std::max({panels_w, text_width(title, kTitleFont) * 1.05, text_width(stats, kStatsFont)}) + 2 * kMargin;
-  const double shift = 0.5 * (width - 2 * kMargin - panels_w);
-  for (View& v : views) {
-    v.x += shift;
-    v.fx += shift;
-  }
-  return width;
-}
-
-// ---- legend -------------------------------------------------------------------------------
-
-struct LegendItem {
-  std::string kind, label;
-};
-struct Placed {
-  double x, y;
-};
+// ---- legend --------------------------------------------------------------------------------
 
 std::vector<LegendItem> legend_items(const Picture& picture) {
   const std::vector<SvgTarget>& targets = picture.targets;
@@ -793,78 +830,7 @@ std::vector<LegendItem> legend_items(const Picture& picture) {
   return legend;
 }
 
-// The legend flowed into rows of the page's width; positions relative to the legend's top.
-std::vector<Placed> place_legend(const std::vector<LegendItem>& legend, double width) {
-  std::vector<Placed> placed;
-  double lx = kMargin, ly = 0.0;
-  for (const LegendItem& it : legend) {
-    const double w = kSwatchW + 6 + text_width(it.label, kLegendFont);
-    if (lx > kMargin && lx + w > width - kMargin) {
-      lx = kMargin;
-      ly += kLegendRowH;
-    }
-    placed.push_back({lx, ly});
-    lx += w + kItemGap;
-  }
-  return placed;
-}
-
-// ---- emitting -----------------------------------------------------------------------------
-
-// The <svg> element's start: size, title, description, one clip path per view, background,
-// title and stats lines.
-void draw_page_header(std::string& out, double width, double height, const std::string& title, const std::string& stats,
-                      const std::vector<View>& views, const std::string& uid) {
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + num(width) + "\" height=\"" +
-         num(height) + "\" viewBox=\"0 0 " + num(width) + " " + num(height) + "\" font-family=\"" + kFont +
-         "\">\n";
-  out += "<title>" + escape(title) + "</title>\n";
-  out += "<desc>" + escape(stats) + ". Drawn by manikin.</desc>\n";
-  out += "<defs>\n";
-  for (const View& v : views)
-    out += "<clipPath id=\"clip-" + v.key + "-" + uid + "\"><rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) +
-           "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) + "\"/></clipPath>\n";
-  out += "</defs>\n";
-  out += "<rect x=\"0\" y=\"0\" width=\"" + num(width) + "\" height=\"" + num(height) + "\" fill=\"#ffffff\"/>\n";
-  out += "<text class=\"title\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 14) + "\" font-size=\"" +
-         num(kTitleFont) + "\" font-weight=\"bold\" fill=\"#111111\">" + escape(title) + "</text>\n";
-  out += "<text class=\"stats\" x=\"" + num(kMargin) + "\" y=\"" + num(kMargin + 33) + "\" font-size=\"" +
-         num(kStatsFont) + "\" fill=\"#333333\">" + escape(stats) + "</text>\n";
-}
-
-// The view's name and scale bar above its frame, and the frame's white background.
-void draw_view_header(std::string& out, const View& v, double tick) {
-  out += "<text x=\"" + num(v.fx) + "\" y=\"" + num(v.fy - 8) + "\" font-size=\"12\" font-weight=\"bold\" fill=\"#222222\">" +
-         escape(v.label) + "</text>\n";
-  {
-    const double bar = tick * v.s;
-    const double bx1 = v.fx + v.fw, bx0 = bx1 - bar, by = v.fy - 9;
-    out += "<g class=\"scale-bar\"><path d=\"M" + num(bx0) + "," + num(by - 3) + "V" + num(by + 3) + "M" + num(bx0) + "," +
-           num(by) + "H" + num(bx1) + "M" + num(bx1) + "," + num(by - 3) + "V" + num(by + 3) +
-           "\" fill=\"none\" stroke=\"#222222\" stroke-width=\"1.5\"/>";
-    out += "<text x=\"" + num(bx0 - 5) + "\" y=\"" + num(by + 4) + "\" font-size=\"11\" text-anchor=\"end\" fill=\"#222222\">" +
-           cm_label(tick, tick) + " cm</text></g>\n";
-  }
-  out += "<rect class=\"frame\" x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" +
-         num(v.fh) + "\" fill=\"#ffffff\" stroke=\"none\"/>\n";
-}
-
-// A faint grid at the tick spacing.
-void draw_grid(std::string& out, const View& v, double tick) {
-  const double s = v.s;
-  std::string d;
-  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
-    const double px = v.fx + (k * tick - v.u0) * s;
-    path_cmd(d, 'M', px, v.fy);
-    path_cmd(d, 'V', v.fy + v.fh);
-  }
-  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
-    const double py = v.fy + (v.v1 - k * tick) * s;
-    path_cmd(d, 'M', v.fx, py);
-    path_cmd(d, 'H', v.fx + v.fw);
-  }
-  if (!d.empty()) out += "<path class=\"grid\" d=\"" + d + "\" fill=\"none\" stroke=\"#e6e8ec\" stroke-width=\"1\"/>\n";
-}
+// ---- emitting ------------------------------------------------------------------------------
 
 // The order the obstacles are painted in (farthest first, by the depth of their bounding
 // box's centre) and which lie nearer to the viewer than the arm.
@@ -1015,37 +981,6 @@ void draw_stalls(std::string& out, const View& v, const std::vector<StallDraw>& 
   }
 }
 
-// The frame's outline, its ticks and tick labels (cm), the axis names.
-void draw_axes(std::string& out, const View& v, double tick) {
-  const double s = v.s;
-  out += "<rect x=\"" + num(v.fx) + "\" y=\"" + num(v.fy) + "\" width=\"" + num(v.fw) + "\" height=\"" + num(v.fh) +
-         "\" fill=\"none\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
-  std::string d, labels;
-  const double yb = v.fy + v.fh;
-  for (double k = std::ceil(v.u0 / tick); k * tick <= v.u1; k += 1) {
-    const double px = v.fx + (k * tick - v.u0) * s;
-    path_cmd(d, 'M', px, yb);
-    d += "v4";
-    labels += "<text x=\"" + num(px) + "\" y=\"" + num(yb + 15) + "\" text-anchor=\"middle\">" +
-              cm_label(k * tick, tick) + "</text>";
-  }
-  for (double k = std::ceil(v.v0 / tick); k * tick <= v.v1; k += 1) {
-    const double py = v.fy + (v.v1 - k * tick) * s;
-    path_cmd(d, 'M', v.fx, py);
-    d += "h-4";
-    labels += "<text x=\"" + num(v.fx - 6) + "\" y=\"" + num(py + 3.5) + "\" text-anchor=\"end\">" +
-              cm_label(k * tick, tick) + "</text>";
-  }
-  out += "<path d=\"" + d + "\" stroke=\"#555555\" stroke-width=\"1\"/>\n";
-  out += "<g class=\"ticks\" font-size=\"10\" fill=\"#444444\">" + labels + "</g>\n";
-  const double ax = v.fx + 0.5 * v.fw, ay = yb + 31;
-  out += "<text x=\"" + num(ax) + "\" y=\"" + num(ay) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\">" +
-         std::string(axis_name(v.u)) + " (cm)</text>\n";
-  const double lx = v.fx - 34, ly = v.fy + 0.5 * v.fh;
-  out += "<text x=\"" + num(lx) + "\" y=\"" + num(ly) + "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#222222\" transform=\"rotate(-90 " +
-         num(lx) + " " + num(ly) + ")\">" + std::string(axis_name(v.v)) + " (cm)</text>\n";
-}
-
 // One view, back to front: header, grid, scene, robot, the outlines of obstacles in front of
 // it, path, targets, stalls (clipped to the frame), then the frame and its axes.
 void draw_view(std::string& out, const View& v, const Robot& robot, const Picture& picture, const Box3& focus,
@@ -1103,18 +1038,6 @@ void draw_legend(std::string& out, const std::vector<LegendItem>& legend, const 
   out += "</g>\n";
 }
 
-// An id suffix so that several pictures inlined in one HTML page keep their clip paths apart.
-std::string picture_uid(const std::string& title, const std::string& stats, double width, double height) {
-  std::uint32_t h = 2166136261u;
-  auto hash = [&h](std::string_view sv) {
-    for (unsigned char c : sv) h = (h ^ c) * 16777619u;
-  };
-  hash(title);
-  hash(stats);
-  hash(num(width) + num(height));
-  return fmt("%08x", h);
-}
-
 }  // namespace
 
 // The stages: what is drawn, the world window, the views and their layout, the legend, then
@@ -1131,7 +1054,7 @@ std::string render_svg(const CollisionModel& world, const PlanProblem& problem, 
   const Box3 window = world_window(focus, picture.obstacles);
 
   std::vector<View> views = choose_views(robot.planar);
-  const Scale scale = view_scale(views, window, options);
+  const Scale scale = view_scale(views, window, options.view_size_px);
   const std::string title = options.title.empty() ? robot.name : options.title;
   const std::string stats = stats_line(model, problem, result);
   const Row row = layout_views(views, window, scale);

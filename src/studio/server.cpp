@@ -411,10 +411,7 @@ void StudioServer::run() {
   std::unique_ptr<MarkerReceiver> mocap;
   UdpEndpoint mocap_at;
   if (!s.opt.mocap_udp.empty()) {
-    const std::string& url = s.opt.mocap_udp;
-    const bool any_port = url.size() > 2 && url.compare(url.size() - 2, 2, ":0") == 0;
-    mocap_at = any_port ? parse_udp_url(url.substr(0, url.size() - 1) + "1") : parse_udp_url(url);
-    if (any_port) mocap_at.port = 0;
+    mocap_at = parse_udp_url(s.opt.mocap_udp, /*listening=*/true);
   }
   beast::error_code ec;
   const auto address = net::ip::make_address(s.opt.host, ec);
