@@ -415,6 +415,24 @@ TEST(ThreadsMarkerReceiver, ReorderedAndRepeatedFramesAreDropped) {
   EXPECT_EQ(frames[1].frame, 6u);
 }
 
+TEST(ThreadsMarkerReceiver, ASenderThatStartsAgainAfterASilenceIsTaken) {
+  // A second replay into the same receiver counts from 1 again: after a second of silence
+  // that is a new stream, not a reordered frame.
+  Collected got;
+  MarkerReceiver rx("127.0.0.1", 0, [&](const MarkerFrame& f) { got.add(f); });
+  MarkerSender tx("127.0.0.1", rx.port());
+  MarkerFrame f = sample_frame();
+  f.frame = 200;
+  tx.send(f, DatagramFormat::binary);
+  ASSERT_TRUE(wait_for([&] { return rx.stats().delivered == 1; }));
+  std::this_thread::sleep_for(1200ms);
+  f.frame = 1;
+  tx.send(f, DatagramFormat::binary);
+  ASSERT_TRUE(wait_for([&] { return rx.stats().delivered == 2; }));
+  EXPECT_EQ(rx.stats().last_frame, 1u);
+  EXPECT_EQ(rx.stats().dropped_late, 0u);
+}
+
 TEST(ThreadsMarkerReceiver, MalformedDatagramsAreCountedNotFatal) {
   Collected got;
   MarkerReceiver rx("127.0.0.1", 0, [&](const MarkerFrame& f) { got.add(f); });

@@ -1,6 +1,7 @@
 // The studio: the session (a person's answers at a stall, undo, edits, save and replay from the
 // command line) and the server (HTTP, the WebSocket, the safety of a local server).
 #include "manikin/collision.hpp"
+#include "manikin/mocap.hpp"
 #include "manikin/result.hpp"
 #include "manikin/scenario_edit.hpp"
 #include "manikin/scenario_file.hpp"
@@ -442,4 +443,69 @@ TEST(ThreadsStudio, CommandsFromManyThreadsWhileThePlannerRuns) {
   s.command({{"cmd", "cancel"}});
   done = true;
   for (std::thread& t : readers) t.join();
+}
+
+namespace {
+
+// The demonstration of the mocap-guided maintenance example as marker frames.
+std::vector<MarkerFrame> demo_frames() {
+  const MarkerTrajectory t = read_trc(std::string(MANIKIN_SOURCE_DIR) + "/examples/maintenance/housing-demo.trc");
+  std::vector<MarkerFrame> frames;
+  for (std::size_t f = 0; f < t.frame_count(); ++f) {
+    MarkerFrame m;
+    m.frame = f + 1;
+    m.time = t.time(f);
+    m.labels = t.labels;
+    for (std::size_t k = 0; k < t.labels.size(); ++k) m.positions.push_back(t.at(f, k));
+    frames.push_back(std::move(m));
+  }
+  return frames;
+}
+
+}  // namespace
+
+TEST(StudioSession, LiveMarkerFramesDriveTheManikin) {
+  StudioSession s(housing_copy("live"));
+  const std::vector<MarkerFrame> frames = demo_frames();
+  for (const MarkerFrame& f : frames) s.live_frame(f);
+  const json live = s.live_json();
+  EXPECT_EQ(live["taken"].get<int>(), static_cast<int>(frames.size()));
+  EXPECT_EQ(live["last_frame"].get<int>(), static_cast<int>(frames.size()));
+  // The last live event: the hand where the demonstration ends (in the opening).
+  json last;
+  for (const StudioEvent& e : s.events_after(0, 0.1))
+    if (e.type == "live") last = json::parse(e.data);
+  ASSERT_TRUE(last.is_object());
+  const Vec3 hand(last["hand"][0].get<double>(), last["hand"][1].get<double>(), last["hand"][2].get<double>());
+  EXPECT_LT((hand - Vec3(0.46, -0.20, 1.09)).norm(), 0.15);
+  EXPECT_LT(last["rms_mm"].get<double>(), 5.0);
+  // The same frame as the page's WebSocket would send it.
+  json cmd = {{"cmd", "mocap_frame"},
+              {"frame", {{"frame", 1000}, {"time", 40.0}, {"units", "m"}, {"markers", json::object()}}}};
+  for (std::size_t k = 0; k < frames.back().labels.size(); ++k) {
+    const Vec3& p = frames.back().positions[k];
+    cmd["frame"]["markers"][frames.back().labels[k]] = {p.x(), p.y(), p.z()};
+  }
+  EXPECT_TRUE(s.command(cmd)["ok"].get<bool>());
+  // A frame without any of the mapping's markers is refused with a reason.
+  json bad = {{"cmd", "mocap_frame"}, {"frame", {{"frame", 1001}, {"time", 40.1}, {"markers", {{"BOX1", {0, 0, 0}}}}}}};
+  EXPECT_THROW(s.command(bad), InputError);
+}
+
+TEST(ThreadsStudio, LiveFramesFromTwoSourcesWhileThePlannerRuns) {
+  StudioSession s(housing_copy("live-threads"));
+  const std::vector<MarkerFrame> frames = demo_frames();
+  s.command({{"cmd", "run"}});
+  std::thread udp([&] {
+    for (const MarkerFrame& f : frames) s.live_frame(f);
+  });
+  std::thread page([&] {
+    for (std::size_t i = 0; i < 50; ++i) (void)s.command({{"cmd", "live"}});
+  });
+  udp.join();
+  page.join();
+  wait_state(s, "stalled");
+  const json live = s.live_json();
+  EXPECT_EQ(live["taken"].get<int>() + live["dropped"].get<int>(), static_cast<int>(frames.size()));
+  s.command({{"cmd", "cancel"}});
 }

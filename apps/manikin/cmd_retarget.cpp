@@ -412,6 +412,6 @@ Command add_mapping_command(CLI::App& app) {
   auto name = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
       "mapping", "list the shipped marker mappings, or print one as YAML (a start for your own --mapping file)");
-  cmd->add_option("NAME", *name, "a shipped mapping: vicon_upper_limb, arm26, cmu_bvh, upper_body_13");
+  cmd->add_option("NAME", *name, "a shipped mapping: " + join_words(builtin_marker_mappings()));
   return {cmd, [name] { return run_mapping(*name); }};
 }

@@ -6,8 +6,9 @@
 // A live stream must never fall behind: the receiver keeps only the newest frame. Before it
 // hands a frame on it reads everything already waiting in the socket and keeps the last
 // datagram, so a slow consumer sees fewer frames, never older ones; a frame numbered at or
-// below the last one delivered (reordered or repeated by the network) is dropped. Nothing is
-// queued but what the operating system's socket buffer holds.
+// below the last one delivered (reordered or repeated by the network) is dropped, unless the
+// stream was silent for a second before it (a sender that started again). Nothing is queued
+// but what the operating system's socket buffer holds.
 //
 // The datagram is the input boundary: anything malformed is an InputError whose message reads
 // "datagram: byte 12: expected ..." (binary) or names the JSON key; the decoder never reads

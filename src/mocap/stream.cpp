@@ -458,6 +458,7 @@ struct MarkerReceiver::Impl {
   udp::endpoint kept_from, spare_from;
   bool have_last = false;        // the receiving thread's own
   std::uint64_t last_number = 0;
+  Clock::time_point last_at{};   // when the last delivered frame was read
 
   mutable std::mutex stats_mutex;  // one update per delivery: every snapshot adds up
   MarkerReceiverStats stats;
@@ -511,7 +512,11 @@ struct MarkerReceiver::Impl {
     bool late = false;
     try {
       frame = decode_marker_datagram(kept.data(), n);
-      late = have_last && frame.frame <= last_number;
+      // Numbered at or below the last: reordered or repeated by the network, unless the
+      // stream was silent for a second or more before it: then a sender that started again
+      // (a second replay, a restarted capture), whose count starts anew.
+      const bool restarted = have_last && at - last_at >= std::chrono::seconds(1);
+      late = have_last && !restarted && frame.frame <= last_number;
     } catch (const InputError& e) {
       error = endpoint_text(kept_from) + ": " + e.message();
     }
@@ -530,6 +535,7 @@ struct MarkerReceiver::Impl {
     if (!error.empty() || late) return;
     have_last = true;
     last_number = frame.frame;
+    last_at = at;
     frame.received = at;
     try {
       on_frame(frame);
