@@ -196,12 +196,7 @@ Vec3 axis(const Context& ctx, const YAML::Node& n, const std::string& what) {
 MarkerMapping read_mapping(const std::string& text, const std::string& file) {
   Context ctx;
   ctx.file = file;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(file, e.mark.line + 1, e.mark.column + 1, e.msg);
-  }
+  const YAML::Node root = load_yaml(ctx, text);
   if (!root.IsDefined() || root.IsNull()) throw InputError(file, 1, 1, "the mapping file is empty");
   const Map top(ctx, root, "");
   top.allow({"name", "description", "bvh", "axes", "scale", "units", "reference_stature", "root", "posture", "joints", "markers"});

@@ -899,12 +899,7 @@ void read_evaluation(const Context& ctx, const YAML::Node& n, Scenario& s) {
 Scenario read_scenario(const std::string& text, const std::string& file) {
   Context ctx;
   ctx.file = file;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    ctx.fail_at(e.mark, "malformed YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml(ctx, text);
   if (!root.IsDefined() || root.IsNull())
     throw InputError(file, 0, 0, "the scenario is empty: expected a map with at least 'robot' and 'target'");
   Map top(ctx, root, "", "a map of keys (name, robot, target, ...)");

@@ -331,6 +331,15 @@ class Map {
   std::vector<Entry> entries_;
 };
 
+// The whole text as one YAML document; a syntax error is located.
+inline YAML::Node load_yaml(const Context& ctx, const std::string& text) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    ctx.fail_at(e.mark, "malformed YAML: " + e.msg);
+  }
+}
+
 inline std::string item_path(const std::string& list, size_t i) { return list + "[" + std::to_string(i + 1) + "]"; }
 
 }  // namespace manikin::yaml_io
