@@ -32,6 +32,7 @@ runs=(
   "maintenance-soo|examples/maintenance/housing-male-p50.yaml||stalled"
   "maintenance-guide|examples/maintenance/housing-male-p50-guide.yaml||reached"
   "maintenance-auto|examples/maintenance/housing-male-p50-auto.yaml||reached"
+  "maintenance-mocap|examples/maintenance/housing-male-p50-mocap.yaml||reached"
   "maintenance-rrtconnect|examples/maintenance/housing-male-p50.yaml|--planner rrtconnect|reached"
 )
 # The kitchen (docs/kitchen.md) reads real CAD meshes from the shared data folder beside the
@@ -75,6 +76,12 @@ for r in "${evals[@]}"; do
   [ $code -eq 0 ] || bad=1
   erows+="<tr><td><a href=\"$label/report.html\">$label</a></td><td><code>manikin evaluate $file</code></td><td><pre>$line</pre></td></tr>"
 done
+# Motion capture (docs/mocap.md): the maintenance demonstration on the P50 man who made it,
+# carried over to a P5 woman.
+mline=$("$cli" retarget examples/maintenance/housing-demo.trc --mapping upper_body_13 --member "male P50" --onto "female P5" --out "$out/retarget-demo" 2>&1)
+[ $? -eq 0 ] || bad=1
+echo "$mline" | tail -n 3
+mrow="<tr><td><a href=\"retarget-demo/retarget.svg\">retarget-demo</a></td><td><code>manikin retarget examples/maintenance/housing-demo.trc --mapping upper_body_13 --member \"male P50\" --onto \"female P5\"</code></td><td><pre>$(echo "$mline" | grep -E '^(recording|RMS|time)')</pre></td></tr>"
 cat >"$out/index.html.tmp" <<HTML
 <!doctype html><html><head><meta charset="utf-8"><title>manikin: the design paper's cases and the office</title>
 <style>body{font:14px sans-serif;margin:2em}td{border-top:1px solid #ccc;padding:4px;vertical-align:top}
@@ -86,6 +93,10 @@ and capacities (fatigue), the RULA score over time, the visibility of the looked
 solutions, the share of a population that reaches) and a summary table that flags what fails which criterion
 (docs/evaluation.md).</p>
 <table><tr><th>report</th><th>command</th><th>summary</th></tr>$erows</table>
+<h2>Motion capture</h2>
+<p>The demonstration of the mocap-guided maintenance example (13 markers at 25 Hz, made from a known collision-free
+motion: docs/mocap.md) retargeted onto the P50 man who made it and carried over to a P5 woman (retarget-demo/onto/): joint angles (CSV, OpenSim .mot), residuals and the pictures.</p>
+<table><tr><th>output</th><th>command</th><th>summary</th></tr>$mrow</table>
 <h2>Planning runs</h2>
 <p>Each row is one <code>manikin plan</code> run; its result.json, trajectory.csv and path.svg are in the folder named by its label.
 See docs/paper-cases.md for how the scenes were designed and what the office runs show.</p>
