@@ -48,6 +48,8 @@ bench: build
 	$(BUILD)/bin/bench_mesh
 	$(BUILD)/bin/bench_manikin
 	$(BUILD)/bin/bench_visibility
+	$(BUILD)/bin/bench_retarget
+	$(BUILD)/bin/bench_mocap_stream
 
 # The planner comparison on the examples, then on the hard scenes (bench/scenes/; about 5 min).
 COMPARE_HARD = $(BUILD)/bin/compare_planners --scenes bench/scenes --runs 20 --out docs/hard-scenes.md
