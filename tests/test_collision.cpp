@@ -792,3 +792,76 @@ TEST(ThreadsCollision, WorkspacesOfOneSharedModelAnswerAsSerial) {
   EXPECT_GT(hits, 100);
   EXPECT_LT(hits, static_cast<int>(postures.size()) - 100);
 }
+
+// Round obstacles are convex polyhedra that contain the exact solid (scene.hpp): every face's
+// plane leaves the exact cylinder or capsule on its inner side (the solid's support in the
+// face's normal direction is within the plane), and the polyhedron is at most a few per cent
+// larger. A posture found free is then free of the exact solid.
+TEST(RoundObstacles, CylinderAndCapsuleContainTheExactSolid) {
+  const Vec3 axis = Vec3(1, 2, 3).normalized();
+  const Vec3 centre(0.3, -0.2, 1.0);
+  const double r = 0.05, L = 0.4;
+  for (const bool capsule : {false, true}) {
+    const Obstacle o = capsule ? make_capsule("c", centre, r, L, axis) : make_cylinder("c", centre, r, L, axis);
+    EXPECT_TRUE(o.convex);
+    std::vector<Vec3> v;
+    std::vector<std::array<int, 3>> t;
+    obstacle_triangles(o, v, t);
+    double worst_gap = 1e9, largest = 0.0;
+    for (const auto& tri : t) {
+      const Vec3 n = (v[tri[1]] - v[tri[0]]).cross(v[tri[2]] - v[tri[0]]).normalized();
+      const double offset = n.dot(v[tri[0]] - centre);  // the plane, from the centre
+      const double along = std::abs(n.dot(axis));
+      const double across = std::sqrt(std::max(0.0, 1.0 - along * along));
+      const double support = capsule ? r + 0.5 * L * along : r * across + 0.5 * L * along;
+      worst_gap = std::min(worst_gap, offset - support);  // >= 0: the solid is inside
+      EXPECT_GT(offset, 0.0) << "a face wound inwards";
+    }
+    for (const Vec3& p : v) {
+      const Vec3 d = p - centre;
+      const double h = d.dot(axis);
+      const double radial = (d - h * axis).norm();
+      const double beyond = capsule ? (Vec3(d - std::clamp(h, -L / 2, L / 2) * axis).norm() - r) : std::max(radial - r, std::abs(h) - L / 2);
+      largest = std::max(largest, beyond);
+    }
+    // (the side faces touch the exact cylinder: zero up to rounding, 10 nm)
+    EXPECT_GE(worst_gap, -1e-8) << (capsule ? "capsule" : "cylinder");
+    EXPECT_LE(largest, (capsule ? 0.026 : 0.005) * r) << (capsule ? "capsule" : "cylinder");
+  }
+  EXPECT_THROW(make_cylinder("bad", centre, 0.0, L), std::invalid_argument);
+  EXPECT_THROW(make_capsule("bad", centre, r, L, Vec3::Zero()), std::invalid_argument);
+}
+
+TEST(RoundObstacles, ReadFromAScenario) {
+  // A pipe and a rail read from a scenario, in the file's units; the reader locates a bad axis.
+  const std::string yaml = R"(
+name: pipe
+units: {length: cm, angle: deg}
+robot: {preset: arm3dof, links: [40, 30], radius: 2.5}
+target: [40, 0, 30]
+obstacles:
+  - {type: cylinder, name: pipe, center: [25, 0, 20], radius: 4, length: 60, axis: [0, 1, 0]}
+  - {type: capsule, name: rail, center: [0, 40, 60], radius: 2, length: 30}
+)";
+  const Scenario s = parse_scenario(yaml, "pipe.yaml");
+  ASSERT_EQ(s.scene.obstacles.size(), 2u);
+  EXPECT_EQ(s.scene.obstacles[0].name, "pipe");
+  EXPECT_TRUE(s.scene.obstacles[0].convex);
+  // the pipe's axis along y: 60 cm long that way, 8 cm across (plus the polygon's 0.5 %)
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  obstacle_triangles(s.scene.obstacles[0], v, t);
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (const Vec3& p : v) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  EXPECT_NEAR(hi.y() - lo.y(), 0.60, 1e-9);
+  EXPECT_NEAR(hi.z() - lo.z(), 0.08, 0.08 * 0.006);
+  try {
+    parse_scenario(std::string(yaml).replace(yaml.find("axis: [0, 1, 0]"), 15, "axis: [0, 0, 0]"), "pipe.yaml");
+    FAIL() << "a zero axis was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pipe.yaml:7:"), std::string::npos) << e.what();
+  }
+}

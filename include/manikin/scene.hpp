@@ -36,6 +36,20 @@ void append_box_surface(std::vector<Vec3>& vertices, std::vector<std::array<int,
 // the triangle's plane (a planar scene's triangle with z = 0 becomes a prism along z).
 Obstacle make_triangle_prism(std::string name, const Vec3& a, const Vec3& b, const Vec3& c,
                              double thickness);
+// A cylinder (radius, length between its flat ends, along `axis` through `center`) and a
+// capsule (a cylinder of that length with hemispherical ends: the segment of that length
+// swept by a sphere) as convex polyhedra of `segments` sides that CONTAIN the exact solid:
+// their vertices lie at radius / cos(pi / segments) (the capsule's caps likewise in latitude),
+// so a posture the planner finds free is free of the exact solid too; the solid is
+// over-sized by at most 1 / cos(pi / segments) - 1 of its radius (0.48 % at 32 segments; the
+// capsule's caps, with segments / 4 rings each, by up to 2.5 %).
+// Convex: FCL collides each as one polytope. Throws std::invalid_argument for a non-positive
+// radius or length, a zero axis or fewer than 8 segments.
+Obstacle make_cylinder(std::string name, const Vec3& center, double radius, double length,
+                       const Vec3& axis = Vec3::UnitZ(), int segments = 32);
+Obstacle make_capsule(std::string name, const Vec3& center, double radius, double length,
+                      const Vec3& axis = Vec3::UnitZ(), int segments = 32);
+
 Obstacle make_mesh(std::string name, std::vector<Vec3> vertices,
                    std::vector<std::array<int, 3>> triangles, const Pose& pose = Pose::Identity());
 

@@ -318,8 +318,9 @@ Robot read_robot(const Context& ctx, const Map& top, std::string& stance, std::o
 
 Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::vector<std::string>& names) {
   const std::string path = item_path("obstacles", i);
-  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, mesh)");
-  const std::string type = ctx.choice(m.require("type"), "obstacle type", {"box", "triangle", "sphere", "mesh"});
+  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, cylinder, capsule, mesh)");
+  const std::string type =
+      ctx.choice(m.require("type"), "obstacle type", {"box", "triangle", "sphere", "cylinder", "capsule", "mesh"});
   const std::string context = " for an obstacle of type " + type;
   std::string name = type + std::to_string(i + 1);
   YAML::Node name_node = n;
@@ -358,6 +359,22 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
     const Vec3 c = ctx.point(m.require("center"), m.path("center"));
     const double r = ctx.positive_length(m.require("radius"), m.path("radius"));
     return build([&] { return make_sphere(name, c, r); });
+  }
+  if (type == "cylinder" || type == "capsule") {
+    // A round obstacle as a convex polyhedron that contains it (scene.hpp): centre, radius,
+    // length (between the flat ends; a capsule's between its caps' centres) along an axis.
+    m.allow({"type", "name", "center", "radius", "length", "axis"}, context);
+    const Vec3 c = ctx.point(m.require("center"), m.path("center"));
+    const double r = ctx.positive_length(m.require("radius"), m.path("radius"));
+    const double l = ctx.positive_length(m.require("length"), m.path("length"));
+    Vec3 axis = Vec3::UnitZ();
+    if (auto a = m.find("axis")) {
+      if (!a->IsSequence() || a->size() != 3)
+        ctx.fail(*a, "expected a direction [x, y, z] (3 numbers) for '" + m.path("axis") + "', got " + describe(*a));
+      for (size_t k = 0; k < 3; ++k) axis[static_cast<int>(k)] = ctx.number((*a)[k], item_path(m.path("axis"), k));
+      if (!(axis.norm() > 1e-9)) ctx.fail(*a, "'" + m.path("axis") + "' must not be zero");
+    }
+    return build([&] { return type == "cylinder" ? make_cylinder(name, c, r, l, axis) : make_capsule(name, c, r, l, axis); });
   }
   if (type == "triangle") {
     m.allow({"type", "name", "vertices", "thickness"}, context);

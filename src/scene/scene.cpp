@@ -45,6 +45,99 @@ Obstacle make_triangle_prism(std::string name, const Vec3& a, const Vec3& b, con
   return o;
 }
 
+namespace {
+
+// The placement that turns the obstacle's own z axis into `axis`, at `center`.
+Pose axis_pose(const Vec3& center, const Vec3& axis) {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), axis.normalized()).toRotationMatrix();
+  T.translation() = center;
+  return T;
+}
+
+void check_round(const std::string& what, const std::string& name, double radius, double length, const Vec3& axis,
+                 int segments) {
+  if (!(radius > 0.0) || !std::isfinite(radius)) throw std::invalid_argument(what + " '" + name + "': the radius must be positive");
+  if (!(length > 0.0) || !std::isfinite(length)) throw std::invalid_argument(what + " '" + name + "': the length must be positive");
+  if (!(axis.norm() > 1e-12) || !axis.allFinite()) throw std::invalid_argument(what + " '" + name + "': the axis must not be zero");
+  if (segments < 8 || segments > 1024) throw std::invalid_argument(what + " '" + name + "': 8 to 1024 segments");
+}
+
+}  // namespace
+
+Obstacle make_cylinder(std::string name, const Vec3& center, double radius, double length, const Vec3& axis,
+                       int segments) {
+  check_round("cylinder", name, radius, length, axis, segments);
+  // A regular polygon whose sides touch the circle contains it: vertices at r / cos(pi / n).
+  const double R = radius / std::cos(pi / segments);
+  std::vector<Vec3> v;
+  for (int end = 0; end < 2; ++end)
+    for (int k = 0; k < segments; ++k) {
+      const double a = 2.0 * pi * (k + 0.5) / segments;
+      v.emplace_back(R * std::cos(a), R * std::sin(a), (end ? 0.5 : -0.5) * length);
+    }
+  const int bottom = static_cast<int>(v.size());
+  v.emplace_back(0, 0, -0.5 * length);
+  v.emplace_back(0, 0, 0.5 * length);
+  std::vector<std::array<int, 3>> t;
+  const int n = segments;
+  for (int k = 0; k < n; ++k) {
+    const int k1 = (k + 1) % n;
+    t.push_back({k, k1, n + k1});      // the side, wound outwards
+    t.push_back({k, n + k1, n + k});
+    t.push_back({bottom, k1, k});      // the bottom cap (seen from -z)
+    t.push_back({bottom + 1, n + k, n + k1});  // the top cap
+  }
+  Obstacle o = make_mesh(std::move(name), std::move(v), std::move(t), axis_pose(center, axis));
+  o.convex = true;
+  return o;
+}
+
+Obstacle make_capsule(std::string name, const Vec3& center, double radius, double length, const Vec3& axis,
+                      int segments) {
+  check_round("capsule", name, radius, length, axis, segments);
+  // Rings of latitude on each hemisphere; every face touches or lies outside the sphere when
+  // the vertices are at r / (cos(pi / n) cos(pi / (2 m))), n around, m rings per cap.
+  const int rings = std::max(2, segments / 4);
+  const double R = radius / (std::cos(pi / segments) * std::cos(pi / (2.0 * rings)));
+  std::vector<Vec3> v;
+  // rings from the bottom pole to the top pole: the bottom cap's rings at z = -L/2, then the
+  // top cap's at +L/2; the equator ring appears on both (the cylinder between them).
+  std::vector<std::pair<double, double>> ring;  // (ring radius, z)
+  for (int j = 0; j <= rings; ++j) {
+    const double phi = -0.5 * pi + 0.5 * pi * j / rings;
+    ring.push_back({R * std::cos(phi), -0.5 * length + R * std::sin(phi)});
+  }
+  for (int j = 0; j <= rings; ++j) {
+    const double phi = 0.5 * pi * j / rings;
+    ring.push_back({R * std::cos(phi), 0.5 * length + R * std::sin(phi)});
+  }
+  const int n = segments;
+  const int south = 0;
+  v.emplace_back(0, 0, ring.front().second);
+  // the rings without the poles
+  for (std::size_t j = 1; j + 1 < ring.size(); ++j)
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * pi * (k + 0.5) / n;
+      v.emplace_back(ring[j].first * std::cos(a), ring[j].first * std::sin(a), ring[j].second);
+    }
+  const int north = static_cast<int>(v.size());
+  v.emplace_back(0, 0, ring.back().second);
+  const int count = static_cast<int>(ring.size()) - 2;  // rings with n vertices
+  auto at = [&](int j, int k) { return 1 + j * n + (k % n); };
+  std::vector<std::array<int, 3>> t;
+  for (int k = 0; k < n; ++k) t.push_back({south, at(0, k + 1), at(0, k)});
+  for (int j = 0; j + 1 < count; ++j)
+    for (int k = 0; k < n; ++k) {
+      t.push_back({at(j, k), at(j, k + 1), at(j + 1, k + 1)});
+      t.push_back({at(j, k), at(j + 1, k + 1), at(j + 1, k)});
+    }
+  for (int k = 0; k < n; ++k) t.push_back({north, at(count - 1, k), at(count - 1, k + 1)});
+  Obstacle o = make_mesh(std::move(name), std::move(v), std::move(t), axis_pose(center, axis));
+  o.convex = true;
+  return o;
+}
+
 Obstacle make_mesh(std::string name, std::vector<Vec3> vertices,
                    std::vector<std::array<int, 3>> triangles, const Pose& pose) {
   if (triangles.empty()) throw std::invalid_argument("mesh '" + name + "' has no triangles");
