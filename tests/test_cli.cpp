@@ -356,3 +356,17 @@ TEST_F(Cli, FatigueRejectsBadArguments) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.err.find("--duration"), std::string::npos) << o.err;
 }
+
+TEST_F(Cli, EvaluateTakesMembersSeparatedByCommasOrSemicolons) {
+  // A comma separates members where the next one starts with a sex word; a description's own
+  // commas ("stature 1.62 m, weight 60 kg") stay in it.
+  const std::string file = quote(std::string(MANIKIN_SOURCE_DIR) + "/examples/office/mouse-female-p5.yaml");
+  const Outcome r = run("evaluate " + file + " --members \"female P5, female stature 1.62 m, weight 60 kg\" --out ev");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "evaluated 2 members")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  female P5: ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "  female stature 1.62 m, weight 60 kg: ")) << r.out;
+  const Outcome bad = run("evaluate " + file + " --members \"female P5; femal P95\" --out ev2");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "ev2"));
+}

@@ -18,6 +18,7 @@
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
 #include "manikin/mocap_mapping.hpp"
+#include "manikin/text.hpp"
 #include "manikin/studio.hpp"
 
 #include <CLI/CLI.hpp>
@@ -386,15 +387,33 @@ int run_evaluate(const EvaluateArgs& a) {
   apply_seed(s, a.seed);
   std::vector<std::string> members;
   if (!a.members.empty()) {
-    // "female P5; female P95" (members contain spaces, so ';' separates them)
+    // "female P5; female P95" or "female P5, female P95". A description may hold commas of its
+    // own ("female stature 1.62 m, weight 60 kg"), so a comma separates members only where
+    // the next piece starts with a sex word; ';' always does.
+    const auto starts_member = [](std::string piece) {
+      piece.erase(0, piece.find_first_not_of(' '));
+      const std::string word = lowercase(piece.substr(0, piece.find(' ')));
+      return word == "female" || word == "male" || word == "woman" || word == "man" || word == "women" || word == "men";
+    };
+    std::vector<std::string> pieces;
     std::stringstream ss(a.members);
     std::string item;
     while (std::getline(ss, item, ';')) {
-      item.erase(0, item.find_first_not_of(' '));
-      item.erase(item.find_last_not_of(' ') + 1);
-      if (item.empty()) continue;
-      member_from_description(item);  // a bad one is an InputError here, before any work
-      members.push_back(item);
+      std::stringstream cs(item);
+      std::string part;
+      bool first = true;
+      while (std::getline(cs, part, ',')) {
+        if (first || starts_member(part)) pieces.push_back(part);
+        else pieces.back() += "," + part;
+        first = false;
+      }
+    }
+    for (std::string& p : pieces) {
+      p.erase(0, p.find_first_not_of(' '));
+      p.erase(p.find_last_not_of(' ') + 1);
+      if (p.empty()) continue;
+      member_from_description(p);  // a bad one is an InputError here, before any work
+      members.push_back(p);
     }
   }
   const fs::path dir = output_dir(s, a.out);
@@ -593,7 +612,7 @@ int main(int argc, char** argv) {
   evaluate_cmd->add_option("FILE", evaluate_args.file, "scenario file (YAML)")->required();
   evaluate_cmd->add_option("--out", evaluate_args.out, "output folder (default out/<scenario name>)");
   evaluate_cmd->add_option("--members", evaluate_args.members,
-                           "members to evaluate, ';'-separated: \"female P5; female P95\" (default: the "
+                           "members to evaluate, separated by ';' or ',': \"female P5; female P95\" (default: the "
                            "scenario's evaluation.members, or its own member)");
   evaluate_cmd->add_option("--threads", evaluate_args.threads,
                            "threads for members, the population and the accessibility strategies (default: all "
