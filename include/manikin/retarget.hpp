@@ -168,8 +168,9 @@ MemberFit fit_member(const MarkerTrajectory& recording, const MarkerMapping& map
 // the subject's body).
 MocapMotion carry_over(const MocapMotion& motion);
 
-// The frame nearest to posture q over the motion's dofs (Euclidean joint-space distance),
-// searching frames [from, to).
-int nearest_frame(const MocapMotion& motion, const VecX& q, int from = 0, int to = -1);
+// The frame nearest to posture q over `dofs` (empty: the motion's dofs; Euclidean joint-space
+// distance), searching frames [from, to).
+int nearest_frame(const MocapMotion& motion, const VecX& q, int from = 0, int to = -1,
+                  const std::vector<int>& dofs = {});
 
 }  // namespace manikin

@@ -335,8 +335,9 @@ const MarkerIk::Solution& MarkerIk::solve(const std::vector<Vec3>& measured) {
       }
     }
     bool improved = false;
+    thread_local MatX Ad;
     for (int tries = 0; tries < 8 && !improved; ++tries) {
-      MatX Ad = A;
+      Ad = A;
       Ad.diagonal().array() += lambda;
       delta = -Ad.ldlt().solve(g);
       // No single step larger than 0.5 rad (or 0.5 m): the linearisation holds near q.
@@ -660,7 +661,8 @@ MocapMotion carry_over(const MocapMotion& motion) {
   return out;
 }
 
-int nearest_frame(const MocapMotion& motion, const VecX& q, int from, int to) {
+int nearest_frame(const MocapMotion& motion, const VecX& q, int from, int to, const std::vector<int>& dofs) {
+  const std::vector<int>& over = dofs.empty() ? motion.dofs : dofs;
   const int n = static_cast<int>(motion.postures.size());
   if (to < 0 || to > n) to = n;
   from = std::max(from, 0);
@@ -668,7 +670,7 @@ int nearest_frame(const MocapMotion& motion, const VecX& q, int from, int to) {
   double best_d = std::numeric_limits<double>::infinity();
   for (int f = from; f < to; ++f) {
     double d = 0.0;
-    for (int dof : motion.dofs) {
+    for (int dof : over) {
       const double e = motion.postures[static_cast<std::size_t>(f)][dof] - q[dof];
       d += e * e;
     }

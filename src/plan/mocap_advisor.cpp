@@ -35,18 +35,7 @@ Intervention MocapAdvisor::advise(const StallContext& stall) {
     for (int d = 0; d < p.size(); ++d) p[d] = std::clamp(p[d], model.lower_limits()[d], model.upper_limits()[d]);
     return p;
   };
-  int near = used_until_;
-  {
-    double best_d = std::numeric_limits<double>::infinity();
-    for (int f = used_until_; f < n; ++f) {
-      double d2 = 0.0;
-      for (int d : dofs) d2 += std::pow(motion_.postures[static_cast<std::size_t>(f)][d] - q[d], 2);
-      if (d2 < best_d) {
-        best_d = d2;
-        near = f;
-      }
-    }
-  }
+  const int near = nearest_frame(motion_, q, used_until_, n, dofs);
   KinematicData kin(model);
   int best = -1;
   double best_cost = stall.distance;
