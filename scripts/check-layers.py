@@ -16,7 +16,7 @@ LAYERS = {
     "core": (0, ["core.hpp", "text.hpp", "stop.hpp", "input_file.hpp"], None),
     "kinematics": (1, ["kinematics.hpp", "comfort.hpp"], "kinematics"),
     "body": (2, ["robot.hpp", "anthropometry.hpp", "manikin.hpp"], "body"),
-    "scene": (2, ["scene.hpp", "mesh_file.hpp"], "scene"),
+    "scene": (2, ["scene.hpp", "mesh_file.hpp", "cad_file.hpp"], "scene"),
     "collision": (3, ["collision.hpp"], "collision"),
     "mocap": (3, ["mocap.hpp", "retarget.hpp", "mocap_stream.hpp"], "mocap"),
     "plan": (4, ["goal.hpp", "plan.hpp", "path.hpp", "advisor.hpp", "verdict.hpp"], "plan"),
@@ -25,7 +25,7 @@ LAYERS = {
     "render": (5, ["render.hpp"], "render"),
     "study": (6, ["scenario.hpp", "study.hpp"], "study"),
     "evaluate": (7, ["accessibility.hpp", "evaluate.hpp"], "evaluate"),
-    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp", "scenario_edit.hpp", "mocap_mapping.hpp", "mocap_output.hpp", "study_file.hpp", "output_folder.hpp"], "io"),
+    "io": (8, ["scenario_file.hpp", "result.hpp", "mjcf_export.hpp", "scenario_edit.hpp", "mocap_mapping.hpp", "mocap_output.hpp", "study_file.hpp", "output_folder.hpp", "urdf.hpp", "opensim.hpp"], "io"),
     "studio": (9, ["studio.hpp"], "studio"),
     "studies": (9, ["study_run.hpp", "study_report.hpp", "study_optimise.hpp"], "studies"),
 }

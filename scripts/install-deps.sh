@@ -11,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev nodejs npm chromium
   clang libclang-rt-14-dev
+  libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-ocaf-dev
+  liburdfdom-dev
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -17,6 +17,7 @@
 #include "manikin/result.hpp"
 #include "manikin/output_folder.hpp"
 #include "manikin/mjcf_export.hpp"
+#include "manikin/opensim.hpp"
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
 #include "manikin/mocap_mapping.hpp"
@@ -58,7 +59,7 @@ std::string num(double v, int precision = 3) {
 // ---- manikin plan ------------------------------------------------------------------------
 
 struct PlanArgs {
-  std::string file, step, planner, out, objective;
+  std::string file, step, planner, out, objective, opensim_names;
   std::vector<std::string> intervene;
   bool json = false;
   std::optional<unsigned> seed;
@@ -140,6 +141,17 @@ int run_plan(const PlanArgs& a) {
   const std::string svg = render_svg(world, problem, result, svg_options);
   std::vector<std::pair<std::string, std::string>> files = {
       {"result.json", json_text}, {"trajectory.csv", csv}, {"path.svg", svg}};
+  if (!result.path.empty()) {
+    // The motion as the evaluation times it, for OpenSim (docs/opensim.md).
+    const Timeline tl = plan_timeline(s, world, result);
+    const JointMotion motion{tl.time, tl.q};
+    const OpenSimNames names = a.opensim_names == "rajagopal" ? OpenSimNames::rajagopal : OpenSimNames::manikin;
+    files.emplace_back("motion.mot", mot_text(motion, s.robot.model, "Planned by manikin (" + result.planner + "): " + s.name,
+                                              {}, names));
+    std::optional<Member> member;
+    if (s.manikin) member = member_from_description(s.manikin->member);
+    files.emplace_back("markers.trc", markers_trc(motion, s.robot, member ? &*member : nullptr));
+  }
   if (!s.robot.planar && !result.path.empty()) {
     // A spatial robot's end posture in perspective (a planar one's top view says it all).
     PerspectiveOptions po;
@@ -616,7 +628,7 @@ int main(int argc, char** argv) {
 
   PlanArgs plan_args;
   CLI::App* plan = app.add_subcommand("plan", "plan the motion of a scenario and write result.json, "
-                                              "trajectory.csv and path.svg");
+                                              "trajectory.csv, path.svg, motion.mot and markers.trc");
   plan->add_option("FILE", plan_args.file, "scenario file (YAML)")->required();
   plan->add_option("--step", plan_args.step,
                    "SOO step: a number in rad, or with a unit (\"5 deg\", \"0.08 rad\")");
@@ -627,6 +639,10 @@ int main(int argc, char** argv) {
                    "scripted intervention, as in the scenario's 'interventions' list: "
                    "\"{on_stall: 1, set_step: 0.06 rad}\" (repeatable)");
   plan->add_flag("--json", plan_args.json, "print result.json instead of the summary line");
+  plan->add_option("--opensim-names", plan_args.opensim_names,
+                   "coordinate names of motion.mot: manikin (the joints' own, the default) or rajagopal "
+                   "(OpenSim's full-body model where a joint has one; docs/opensim.md)")
+      ->check(CLI::IsMember({"manikin", "rajagopal"}));
   plan->add_option("--seed", plan_args.seed, "random seed of the escape (soo-auto) and of RRT-Connect (default: the scenario's)");
   plan->add_option("--objective", plan_args.objective,
                    "what SOO ranks by: comfort (distance plus discomfort, the default) or distance (the paper's rule)")

@@ -32,6 +32,11 @@ struct Timeline {
   std::vector<double> task_start, task_end;  // s, per task (equal when not attempted)
 };
 
+// The plan as the evaluation times it (every task's part shortcut and timed by the scenario's
+// hand speed or duration, holds held, one sample every 20 ms): what `manikin plan` writes as
+// OpenSim's motion.mot and markers.trc.
+Timeline plan_timeline(const Scenario& scenario, const CollisionModel& world, const PlanResult& plan);
+
 struct ChannelReport {
   std::string action;                 // e.g. "r_shoulder_flexion"
   std::string mvc_source;

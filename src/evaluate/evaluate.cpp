@@ -159,6 +159,11 @@ std::vector<Channel> manikin_channels(const KinematicModel& model) {
 
 }  // namespace
 
+Timeline plan_timeline(const Scenario& scenario, const CollisionModel& world, const PlanResult& plan) {
+  std::vector<TaskMotion> motions;
+  return build_timeline(scenario, world, plan, motions);
+}
+
 std::vector<std::string> fatigue_action_keys(const KinematicModel& model) {
   std::vector<std::string> out;
   for (int a = 0; a < kJointActionCount; ++a) out.push_back(joint_action_name(static_cast<JointAction>(a)));

@@ -1,6 +1,7 @@
 // A retargeted motion as files: motion.csv, motion.mot (OpenSim), residuals.csv, retarget.json.
 #include "manikin/mocap_output.hpp"
 
+#include "manikin/opensim.hpp"
 #include "manikin/result.hpp"
 
 #include <algorithm>
@@ -130,33 +131,11 @@ std::string motion_csv(const MocapMotion& motion, const KinematicModel& model) {
 }
 
 std::string motion_mot(const MocapMotion& motion, const KinematicModel& model) {
-  const std::vector<std::string> names = model.dof_names();
-  const size_t rows = motion.postures.size();
-  std::string out = "Coordinates\n";
-  out += "version=1\n";
-  out += "nRows=" + std::to_string(rows) + "\n";
-  out += "nColumns=" + std::to_string(motion.dofs.size() + 1) + "\n";
-  out += "inDegrees=yes\n";
-  out += "\n";
-  out += "Units are S.I. units (second, meters, Newtons, ...)\n";
-  out += "If the header above contains a line with 'inDegrees', this indicates whether rotational values are in "
-         "degrees (yes) or radians (no).\n";
-  // One line of our own; words that are not header keys, so that OpenSim reads it as text.
-  std::string from = "Retargeted by manikin from " + motion.source + " (mapping " + motion.mapping + ")";
-  for (char& c : from)
-    if (c == '\n' || c == '\r') c = ' ';
-  out += from + "\n";
-  out += "\n";
-  out += "endheader\n";
-  out += "time";
-  for (int d : motion.dofs) out += "\t" + dof_name(names, d);
-  out += "\n";
-  for (size_t f = 0; f < rows; ++f) {
-    append(out, "%16.8f", frame_time(motion, f));
-    for (int d : motion.dofs) append(out, "\t%16.8f", shown_value(model, d, posture_value(motion, f, d)));
-    out += "\n";
-  }
-  return out;
+  JointMotion m;
+  m.postures = motion.postures;
+  for (size_t f = 0; f < motion.postures.size(); ++f) m.times.push_back(frame_time(motion, f));
+  return mot_text(m, model, "Retargeted by manikin from " + motion.source + " (mapping " + motion.mapping + ")",
+                  motion.dofs);
 }
 
 std::string residuals_csv(const MocapMotion& motion) {

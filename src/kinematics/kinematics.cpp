@@ -219,4 +219,48 @@ Pose mdh_transform(const MdhJoint& joint, double q) {
   return T;
 }
 
+std::vector<MdhParameters> mdh_decompose(const Pose& T) {
+  // T = Sz(theta1, r1) Sx(alpha, d) Sz(theta, r): the antecedent's z axis A (through the
+  // origin along e_z), the new z axis B (through p along z). Their common normal has its foot
+  // c on A at height r1 and direction x_i; alpha turns e_z into z about x_i, d runs along x_i
+  // from A to B, theta turns x_i into the new x about z, r runs along z to p.
+  constexpr double eps = 1e-12;
+  const Vec3 p = T.translation();
+  const Mat3 R = T.linear();
+  const Vec3 x = R.col(0), z = R.col(2), ez = Vec3::UnitZ();
+  const Vec3 n = ez.cross(z);
+  Vec3 xi;
+  double r1 = 0.0;
+  if (n.norm() > 1e-9) {
+    // Skew or crossing axes: the normal is unique up to its sign; take the one nearest +x so
+    // that a transform of the MDH form keeps theta1 = 0.
+    xi = n.normalized();
+    if (xi.x() < 0.0 || (std::abs(xi.x()) < eps && xi.y() < 0.0)) xi = -xi;
+    // Closest points of the lines t e_z and p + s z: with w = -p, b = e_z . z,
+    // t = (e_z.p - b z.p) / (1 - b^2).
+    const double b = ez.dot(z);
+    r1 = (p.z() - b * z.dot(p)) / (1.0 - b * b);
+  } else {
+    // Parallel axes: any height; the normal runs from A to B in the x-y plane (e_x when they
+    // are the same line, or when B lies along x).
+    const Vec3 perp(p.x(), p.y(), 0.0);
+    if (perp.norm() < eps || std::abs(perp.y()) < eps) {
+      xi = Vec3::UnitX();
+    } else {
+      xi = perp.normalized();
+    }
+  }
+  MdhParameters first;
+  first.theta = std::atan2(xi.y(), xi.x());
+  first.r = r1;
+  MdhParameters second;
+  second.alpha = std::atan2(ez.cross(z).dot(xi), ez.dot(z));
+  const Vec3 c = r1 * ez;
+  second.d = (p - c).dot(xi);
+  second.theta = std::atan2(xi.cross(x).dot(z), xi.dot(x));
+  second.r = (p - c - second.d * xi).dot(z);
+  if (std::abs(first.theta) < eps && std::abs(first.r) < eps) return {second};
+  return {first, second};
+}
+
 }  // namespace manikin
