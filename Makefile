@@ -4,7 +4,7 @@ JOBS  ?= 2
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 MANIKIN = $(BUILD)/bin/manikin
 
-.PHONY: all deps configure build demo test tsan asan asan-ci fuzz fuzz-ci bench compare compare-hard studio clean
+.PHONY: all deps configure build demo test python-install tsan asan asan-ci fuzz fuzz-ci bench compare compare-hard studio clean
 
 all: build
 
@@ -28,9 +28,15 @@ studio: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) python-install
 	$(MAKE) tsan
 	$(MAKE) asan-ci
 	$(MAKE) fuzz-ci
+
+# The Python package into the python3 first on PATH (pip, from the module in $(BUILD); docs/python.md):
+# afterwards `python3 -c "import manikin"` works. CTest ran its tests on $(BUILD)/python already.
+python-install: build
+	bash scripts/python-install.sh $(BUILD)
 
 # The multi-threaded tests (suites named Threads*) under ThreadSanitizer, in their own build:
 # the library and the test programs that hold them. scripts/tsan.supp: what is not ours, and why
@@ -51,8 +57,8 @@ tsan: deps
 # of every reader, the command line and the result folders. scripts/lsan.supp: leaks that are
 # not ours; tests/sanitizer_skip.hpp: the few outcomes that depend on a time budget or on GCC.
 ASAN_BUILD ?= build-asan
-FUZZERS = fuzz_scenario fuzz_study fuzz_mapping fuzz_mesh fuzz_c3d fuzz_mocap_text fuzz_mocap_datagram fuzz_studio fuzz_ansur
-ASAN_CI_TESTS = test_scenario test_hardening test_cli test_mesh_file test_c3d test_mocap_text test_retarget test_study
+FUZZERS = fuzz_scenario fuzz_study fuzz_mapping fuzz_mesh fuzz_c3d fuzz_mocap_text fuzz_mocap_datagram fuzz_studio fuzz_ansur fuzz_opensim fuzz_urdf
+ASAN_CI_TESTS = test_scenario test_hardening test_cli test_mesh_file test_c3d test_mocap_text test_retarget test_study test_urdf test_opensim
 ASAN_ENV = ASAN_OPTIONS="detect_leaks=1 abort_on_error=0 strict_string_checks=1" \
   LSAN_OPTIONS="suppressions=$(CURDIR)/scripts/lsan.supp print_suppressions=0" \
   UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1"

@@ -58,6 +58,17 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_compile_options(fuzz_ansur PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
   target_link_options(fuzz_ansur PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_ansur PRIVATE manikin)
+  # OpenSim's motion files (.mot) and URDF robots (seeds: fuzz/corpus/mot, fuzz/corpus/urdf):
+  #   build-asan/fuzz/fuzz_opensim -max_len=8192 CORPUS fuzz/corpus/mot
+  add_executable(fuzz_opensim fuzz_opensim.cpp ${CMAKE_SOURCE_DIR}/src/io/opensim.cpp)
+  target_compile_options(fuzz_opensim PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_opensim PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_libraries(fuzz_opensim PRIVATE manikin)
+  add_executable(fuzz_urdf fuzz_urdf.cpp ${CMAKE_SOURCE_DIR}/src/io/urdf.cpp)
+  target_compile_options(fuzz_urdf PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
+  target_link_options(fuzz_urdf PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_include_directories(fuzz_urdf SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/src/io)
+  target_link_libraries(fuzz_urdf PRIVATE manikin yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
   set(MANIKIN_FUZZERS fuzz_scenario fuzz_study fuzz_mapping fuzz_mesh fuzz_c3d fuzz_mocap_text fuzz_mocap_datagram
-      fuzz_studio fuzz_ansur PARENT_SCOPE)
+      fuzz_studio fuzz_ansur fuzz_opensim fuzz_urdf PARENT_SCOPE)
 endif()

@@ -34,6 +34,8 @@ runs=(
   "maintenance-auto|examples/maintenance/housing-male-p50-auto.yaml||reached"
   "maintenance-mocap|examples/maintenance/housing-male-p50-mocap.yaml||reached"
   "maintenance-rrtconnect|examples/maintenance/housing-male-p50.yaml|--planner rrtconnect|reached"
+  "urdf-panda-into-box|examples/urdf/panda-into-box.yaml||reached"
+  "urdf-cobot-bench-p50|examples/urdf/cobot-bench-male-p50.yaml||reached"
 )
 # The kitchen (docs/kitchen.md) reads real CAD meshes from the shared data folder beside the
 # clone (../shared/data/scenes); without it these rows are left out.
@@ -64,7 +66,7 @@ for r in "${runs[@]}"; do
   [ -f "$out/$label/perspective.svg" ] && persp="<a href=\"$label/perspective.svg\"><img class=\"thumb\" src=\"$label/perspective.svg\" alt=\"$label in perspective\"></a>"
   cards+="<div class=\"card\" id=\"$label\"><h3>$label <span class=\"$status\">$status</span></h3>"
   cards+="<a href=\"$label/path.svg\"><img class=\"thumb\" src=\"$label/path.svg\" alt=\"$label\"></a>$persp<pre>$line</pre>"
-  cards+="<p><a href=\"$label/result.json\">result.json</a> &middot; <a href=\"$label/trajectory.csv\">trajectory.csv</a></p></div>"
+  cards+="<p><a href=\"$label/result.json\">result.json</a> &middot; <a href=\"$label/trajectory.csv\">trajectory.csv</a> &middot; <a href=\"$label/motion.mot\">motion.mot</a> &middot; <a href=\"$label/markers.trc\">markers.trc</a></p></div>"
 done
 # The ergonomic evaluations (manikin evaluate): the office case's two women, the seated
 # sequence, the maintenance housing. Each writes evaluation.json and report.html.

@@ -36,6 +36,8 @@ targets=(
   "fuzz_mocap_datagram 4096 $root/fuzz/corpus/datagram"
   "fuzz_studio 2048 $root/fuzz/corpus/studio"
   "fuzz_ansur 8192 $root/fuzz/corpus/ansur $shared/anthropometry"
+  "fuzz_opensim 8192 $root/fuzz/corpus/mot"
+  "fuzz_urdf 16384 $root/fuzz/corpus/urdf"
 )
 total=0
 status=0
