@@ -101,10 +101,14 @@ TEST_F(Cli, PlanReachesAndWritesItsFiles) {
   }
   EXPECT_EQ(rows, path.size());
   EXPECT_TRUE(contains(slurp(out / "path.svg"), "<svg"));
+  // The motion for OpenSim: one row per 20 ms sample, the time and the three joints.
+  EXPECT_TRUE(contains(slurp(out / "motion.mot"), "endheader\ntime\tq1\tq2\tq3\n"));
+  EXPECT_TRUE(contains(slurp(out / "markers.trc"), "PathFileType"));
   // No temporary files are left behind.
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_TRUE(e.path().filename() == "result.json" || e.path().filename() == "trajectory.csv" ||
-                e.path().filename() == "path.svg" || e.path().filename() == ".manikin-run")
+                e.path().filename() == "path.svg" || e.path().filename() == "motion.mot" ||
+                e.path().filename() == "markers.trc" || e.path().filename() == ".manikin-run")
         << e.path();
 }
 

@@ -425,7 +425,7 @@ std::vector<std::string> strays(const fs::path& parent) {
   for (const auto& e : fs::recursive_directory_iterator(parent)) {
     const std::string f = e.path().filename().string();
     if (f == ".o.lock" || f == "o" || f == "result.json" || f == "trajectory.csv" || f == "path.svg" ||
-        f == ".manikin-run")
+        f == "motion.mot" || f == "markers.trc" || f == ".manikin-run")
       continue;
     out.push_back(e.path().string());
   }

@@ -421,7 +421,7 @@ TEST(ScenarioErrors, MissingKeysAtTheParentMap) {
   const InputError p = parse_error(replace(kScara, "  preset: scara3r\n", ""));
   EXPECT_EQ(p.line(), 5);
   EXPECT_EQ(p.column(), 3);
-  EXPECT_EQ(p.message(), "missing required key 'preset' in 'robot'");
+  EXPECT_EQ(p.message(), "missing required key 'preset' in 'robot' (scara3r, arm3dof, mdh, manikin), or 'urdf' (a URDF file)");
   const InputError c = parse_error(replace(kScara, "center: [0, 40, 0], ", ""));
   EXPECT_EQ(c.line(), 15);
   EXPECT_EQ(c.column(), 5);
