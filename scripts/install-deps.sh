@@ -13,7 +13,7 @@ packages=(
   clang libclang-rt-14-dev
   libocct-data-exchange-dev libocct-modeling-algorithms-dev libocct-ocaf-dev
   liburdfdom-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib python3-pip
 )
 missing=()
 for p in "${packages[@]}"; do

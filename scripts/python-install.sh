@@ -19,7 +19,7 @@ if ! "$py" -m pip --version > /dev/null 2>&1; then
   echo "python-install: $py has no pip; use PYTHONPATH=$build/python instead" >&2
   exit 1
 fi
-flags=(--no-build-isolation --no-deps --force-reinstall --quiet --disable-pip-version-check)
+flags=(--no-build-isolation --no-deps --force-reinstall --quiet --disable-pip-version-check --root-user-action=ignore)
 if "$py" -c 'import sys, sysconfig, os; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")) and sys.prefix == sys.base_prefix else 1)'; then
   flags+=(--user --break-system-packages)
 fi

@@ -453,6 +453,12 @@ TEST(Urdf, ErrorsSayWhereInTheUrdf) {
   EXPECT_NE(message(missing_mesh).find("bad.urdf:3:3: error: link 'b': mesh 'nowhere.stl'"), std::string::npos)
       << message(missing_mesh);
   EXPECT_NE(message(std::string("<robot>\0</robot>", 16)).find("NUL"), std::string::npos);
+  std::string chain = "<robot name='c'>\n<link name='l0'/>\n";
+  for (int k = 1; k <= 1001; ++k)
+    chain += "<link name='l" + std::to_string(k) + "'/><joint name='j" + std::to_string(k) +
+             "' type='continuous'><parent link='l" + std::to_string(k - 1) + "'/><child link='l" + std::to_string(k) +
+             "'/></joint>\n";
+  EXPECT_NE(message(chain + "</robot>").find("more than 1000 links or joints"), std::string::npos);
   try {
     load_urdf("/dev/zero");
     ADD_FAILURE() << "no error for /dev/zero";

@@ -32,6 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using yaml_io::format_number;
+constexpr size_t kMaxUrdfLinks = 1000;
 
 struct Location {
   int line = 0, column = 0;
@@ -62,6 +63,10 @@ Locations locate_elements(const std::string& text, const std::string& file) {
     const std::string kind = e->Value();
     if (kind == "link") loc.links.emplace(name, Location{e->Row(), e->Column()});
     if (kind == "joint") loc.joints.emplace(name, Location{e->Row(), e->Column()});
+    // A kinematic tree is walked depth first: bound its size before urdfdom builds it.
+    if (loc.links.size() > kMaxUrdfLinks || loc.joints.size() > kMaxUrdfLinks)
+      fail(file, {e->Row(), e->Column()}, "the URDF has more than " + std::to_string(kMaxUrdfLinks) +
+                                              " links or joints: not a robot a manikin scene holds");
   }
   return loc;
 }
