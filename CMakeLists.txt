@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The Python module (python/) links the layers' static libraries into a shared object, so every
+# layer is compiled as position-independent code (no measurable cost on x86-64).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -20,6 +23,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3.2 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(assimp 5 REQUIRED)
+# Open CASCADE (Debian's libocct-*-dev 7.6): STEP and IGES scenes through XDE, behind
+# src/scene/cad_file.cpp only (cad_file.hpp); OpenCASCADE_INCLUDE_DIR, one target per toolkit.
+find_package(OpenCASCADE REQUIRED)
+set(MANIKIN_OCCT_LIBS TKXDESTEP TKXDEIGES TKSTEP TKIGES TKXSBase TKXCAF TKCAF TKLCAF TKBRep TKMesh
+    TKTopAlgo TKG3d TKMath TKernel)
 find_package(mujoco 2.2 REQUIRED)   # target mujoco::mujoco; only src/physics/physics.cpp includes it
 # Debian's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ among the target's include
 # folders without depending on the package that has it; MuJoCo's headers never include qhull,
@@ -85,7 +93,8 @@ manikin_layer(manikin_body body PUBLIC manikin_kinematics)
 # Motion capture: files (C3D, TRC, BVH) read by hand, no packaged library (mocap.hpp); the
 # retargeting onto a member (retarget.hpp); the live stream over UDP (Boost.Asio, header-only).
 manikin_layer(manikin_mocap mocap PUBLIC manikin_body PRIVATE Boost::headers nlohmann_json::nlohmann_json)
-manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
+manikin_layer(manikin_scene scene PRIVATE assimp::assimp ${MANIKIN_OCCT_LIBS})
+target_include_directories(manikin_scene SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
 manikin_layer(manikin_plan plan PUBLIC manikin_collision manikin_mocap PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
 target_include_directories(manikin_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -94,7 +103,12 @@ manikin_layer(manikin_ergo ergo PUBLIC manikin_plan PRIVATE embree)
 manikin_layer(manikin_render render PUBLIC manikin_plan)
 manikin_layer(manikin_study study PUBLIC manikin_render PRIVATE TBB::tbb)
 manikin_layer(manikin_evaluate evaluate PUBLIC manikin_study manikin_physics manikin_ergo nlohmann_json::nlohmann_json)
-manikin_layer(manikin_io io PUBLIC manikin_evaluate nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+# URDF robots through urdfdom (its TinyXML for the elements' lines); both from Debian.
+find_package(urdfdom REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+manikin_layer(manikin_io io PUBLIC manikin_evaluate nlohmann_json::nlohmann_json PRIVATE yaml-cpp ${urdfdom_LIBRARIES} PkgConfig::TINYXML)
+target_include_directories(manikin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 # The studio's server: Boost.Beast (header-only) for HTTP and the WebSocket (docs/studio.md).
 manikin_layer(manikin_studio studio PUBLIC manikin_io PRIVATE Boost::headers)
 
@@ -157,6 +171,11 @@ foreach(src ${MANIKIN_TOOLS})
   target_compile_definitions(${name} PRIVATE MANIKIN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
+# examples/cad/housing.step is written with Open CASCADE itself.
+if(TARGET gen_cad_example)
+  target_link_libraries(gen_cad_example PRIVATE ${MANIKIN_OCCT_LIBS} TKPrim TKBO TKBool)
+  target_include_directories(gen_cad_example SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+endif()
 
 # The scenario reader's libFuzzer target (clang only; see fuzz/CMakeLists.txt).
 add_subdirectory(fuzz)
@@ -190,6 +209,11 @@ if(MANIKIN_BUILD_TESTS)
   target_link_libraries(test_physics PRIVATE mujoco::mujoco)
   target_link_libraries(test_collision PRIVATE fcl)
   target_link_libraries(test_studio PRIVATE Boost::headers)  # its HTTP and WebSocket clients
+  # The CAD tests write their STEP and IGES files with Open CASCADE itself.
+  if(TARGET test_cad_file)
+    target_link_libraries(test_cad_file PRIVATE ${MANIKIN_OCCT_LIBS} TKPrim TKBO TKBool)
+    target_include_directories(test_cad_file SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  endif()
   # The studio in a real browser: node's test runner with playwright-core driving Debian's
   # chromium (tests/browser/; it skips with a message where chromium is missing).
   if(NODE_EXECUTABLE AND EXISTS ${CMAKE_SOURCE_DIR}/tests/browser/studio.test.mjs)
@@ -221,6 +245,11 @@ if(MANIKIN_BUILD_BENCH)
   target_compile_definitions(bench_study PRIVATE MANIKIN_CLI="$<TARGET_FILE:manikin_cli>")
   target_link_libraries(bench_collision PRIVATE fcl)
   target_link_libraries(bench_manikin PRIVATE fcl)
+  # The CAD benchmark builds its part with Open CASCADE and writes it as STEP.
+  if(TARGET bench_cad)
+    target_link_libraries(bench_cad PRIVATE ${MANIKIN_OCCT_LIBS} TKPrim TKBO TKBool)
+    target_include_directories(bench_cad SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  endif()
   if(EXISTS ${CMAKE_SOURCE_DIR}/bench/compare_planners.cpp)
     add_executable(compare_planners bench/compare_planners.cpp)
     target_compile_options(compare_planners PRIVATE ${MANIKIN_WARNINGS})
@@ -228,4 +257,11 @@ if(MANIKIN_BUILD_BENCH)
     target_link_libraries(compare_planners PRIVATE manikin CLI11::CLI11)
     set_target_properties(compare_planners PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   endif()
+endif()
+
+# The Python package (python/, docs/python.md): pybind11 module `manikin._manikin`. Not in the
+# sanitizer builds (a module loaded into an uninstrumented interpreter).
+option(MANIKIN_BUILD_PYTHON "Build the Python package (pybind11, Debian's python3)" ON)
+if(MANIKIN_BUILD_PYTHON AND NOT MANIKIN_TSAN AND NOT MANIKIN_ASAN)
+  add_subdirectory(python)
 endif()

@@ -64,6 +64,7 @@ inline std::string read_input_file(const std::string& path, const std::string& w
 inline constexpr std::uintmax_t kMaxScenarioBytes = 16u << 20;     // SCENARIO_BYTES: YAML text
 inline constexpr std::uintmax_t kMaxMeshBytes = 512u << 20;        // MESH_BYTES: a CAD mesh file
 inline constexpr std::uintmax_t kMaxMeshTriangles = 5'000'000;     // MESH_TRIANGLES: after loading
+inline constexpr std::uintmax_t kMaxCadBytes = 512u << 20;         // CAD_BYTES: a STEP or IGES file (cad_file.hpp)
 inline constexpr std::uintmax_t kMaxPolygonVertices = 4096;        // one face of an OBJ / PLY / OFF
 
 }  // namespace manikin

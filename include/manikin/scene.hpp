@@ -4,6 +4,7 @@
 #include "manikin/core.hpp"
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct Obstacle {
   // A mesh known to bound a convex solid (triangle prisms): collides as one convex polytope,
   // which is much cheaper than a triangle BVH.
   bool convex = false;
+  // The colour the file gives the solid (red, green, blue in [0, 1]; STEP and IGES parts,
+  // cad_file.hpp), if any. Pictures may use it; collision ignores it.
+  std::optional<std::array<double, 3>> color;
 };
 
 Obstacle make_box(std::string name, const Vec3& center, const Vec3& size,

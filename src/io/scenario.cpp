@@ -12,8 +12,11 @@
 #include "manikin/study.hpp"
 #include "manikin/text.hpp"
 #include "manikin/manikin.hpp"
+#include "manikin/cad_file.hpp"
 #include "manikin/mesh_file.hpp"
 #include "manikin/mocap_mapping.hpp"
+#include "manikin/urdf.hpp"
+#include "manikin/opensim.hpp"
 
 #include "yaml_reader.hpp"
 
@@ -216,9 +219,150 @@ int read_end_effector(const Context& ctx, const YAML::Node& n, const std::vector
   return static_cast<int>(it - frame_names.begin());
 }
 
+// A file named in the scenario: relative to the scenario's folder.
+std::string scenario_relative(const Context& ctx, const std::string& rel) {
+  namespace fs = std::filesystem;
+  fs::path full(rel);
+  if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+  return full.string();
+}
+
+// An OpenSim motion named in the scenario, matched to the robot's joints: every column must
+// set a joint unless `unmatched: ignore` is given beside it.
+struct ScenarioMot {
+  MotTable table;
+  MotColumns columns;
+};
+ScenarioMot read_scenario_mot(const Context& ctx, const YAML::Node& file_node, const std::string& path,
+                              const std::optional<YAML::Node>& unmatched, const KinematicModel& model) {
+  const std::string rel = ctx.text(file_node, path);
+  ScenarioMot m;
+  try {
+    m.table = read_mot(scenario_relative(ctx, rel));
+  } catch (const InputError& e) {
+    std::string where;
+    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + (e.column() > 0 ? ", column " + std::to_string(e.column()) : "") + ")";
+    ctx.fail(file_node, "OpenSim motion '" + shorten(rel) + "'" + where + ": " + e.message());
+  }
+  m.columns = match_mot_columns(m.table, model);
+  bool ignore = false;
+  if (unmatched) {
+    const std::string v = ctx.choice(*unmatched, "what to do with unmatched columns", {"error", "ignore"});
+    ignore = v == "ignore";
+  }
+  if (m.columns.unmatched.size() == m.table.columns.size())
+    ctx.fail(file_node, "OpenSim motion '" + shorten(rel) + "': none of its " + std::to_string(m.table.columns.size()) +
+                            " columns is a joint of this robot (the manikin's names, or OpenSim's of docs/opensim.md)");
+  if (!m.columns.unmatched.empty() && !ignore) {
+    std::string list;
+    for (size_t i = 0; i < m.columns.unmatched.size() && i < 8; ++i) list += (i ? ", " : "") + m.columns.unmatched[i];
+    if (m.columns.unmatched.size() > 8) list += ", ...";
+    const std::vector<std::string> names = model.dof_names();
+    ctx.fail(file_node, "OpenSim motion '" + shorten(rel) + "': " + std::to_string(m.columns.unmatched.size()) +
+                            " columns are no joint of this robot (" + list + ")" +
+                            suggestion(m.columns.unmatched.front(), names) + "; give 'unmatched: ignore' to leave them out");
+  }
+  return m;
+}
+
+// robot: {urdf: FILE, end_effector: LINK, base: {position, rotation}} (urdf.hpp).
+UrdfRobot read_urdf_robot(const Context& ctx, const Map& m) {
+  m.allow({"urdf", "end_effector", "base"}, " for a URDF robot");
+  const YAML::Node file_node = *m.find("urdf");
+  const std::string rel = ctx.text(file_node, "robot.urdf");
+  UrdfOptions o;
+  const std::optional<YAML::Node> ee = m.find("end_effector");
+  if (ee) o.end_effector = ctx.text(*ee, "robot.end_effector");
+  if (auto b = m.find("base")) o.base = read_base(ctx, *b, false);
+  try {
+    return load_urdf(scenario_relative(ctx, rel), o);
+  } catch (const InputError& e) {
+    // Faults of the URDF itself say where in it; the end effector's are the scenario's.
+    if (e.line() == 0 && ee && e.message().find("end effector") != std::string::npos)
+      ctx.fail(*ee, "URDF '" + shorten(rel) + "': " + e.message());
+    std::string where;
+    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) + ")";
+    ctx.fail(file_node, "URDF '" + shorten(rel) + "'" + where + ": " + e.message());
+  }
+}
+
+// obstacles: [{type: robot, name: cobot, urdf: FILE, base: {...}, joints: {NAME: value} | [...]}]:
+// a URDF robot standing still at that configuration, its solids as obstacles "<name>/<link>".
+bool is_robot_obstacle(const YAML::Node& n) {
+  if (!n.IsMap()) return false;
+  const YAML::Node type = n["type"];
+  return type && type.IsScalar() && type.Scalar() == "robot";
+}
+
+std::vector<Obstacle> read_robot_obstacles(const Context& ctx, const YAML::Node& n, size_t i,
+                                           std::vector<std::string>& names) {
+  const std::string path = item_path("obstacles", i);
+  Map m(ctx, n, path);
+  m.allow({"type", "name", "urdf", "base", "joints"}, " for an obstacle of type robot");
+  std::string name = "robot" + std::to_string(i + 1);
+  if (auto v = m.find("name")) {
+    name = ctx.text(*v, m.path("name"));
+    if (name.empty()) ctx.fail(*v, "'" + m.path("name") + "' must not be empty");
+  }
+  const YAML::Node file_node = m.require("urdf");
+  const std::string rel = ctx.text(file_node, m.path("urdf"));
+  UrdfOptions o;
+  o.require_end_effector = false;
+  if (auto b = m.find("base")) o.base = read_base(ctx, *b, false);
+  UrdfRobot ur;
+  try {
+    ur = load_urdf(scenario_relative(ctx, rel), o);
+  } catch (const InputError& e) {
+    std::string where;
+    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) + ")";
+    ctx.fail(file_node, "URDF '" + shorten(rel) + "'" + where + ": " + e.message());
+  }
+  const KinematicModel& model = ur.robot.model;
+  VecX q = ur.robot.neutral;
+  if (auto j = m.find("joints")) {
+    if (j->IsSequence()) {
+      q = ctx.posture(*j, m.path("joints"), model);
+    } else {
+      Map jm(ctx, *j, m.path("joints"), "a map of joint values by the URDF's joint names, or a list");
+      const std::vector<std::string> joints = model.dof_names();
+      for (const Map::Entry& e : jm.entries()) {
+        const int k = model.dof_index(e.key);
+        if (k < 0) ctx.fail(e.key_node, "unknown joint '" + shorten(e.key) + "' of '" + shorten(rel) + "'" + suggestion(e.key, joints));
+        const std::string w = m.path("joints") + "." + e.key;
+        const double v = ctx.joint_value(e.value, w, model, k);
+        const double lo = model.lower_limits()[k], hi = model.upper_limits()[k];
+        if (v < lo - 1e-9 || v > hi + 1e-9) {
+          const double f = ctx.joint_factor(model, k);
+          ctx.fail(e.value, "'" + w + "' = " + shorten(e.value.Scalar()) + " is outside the limits [" +
+                                format_number(lo / f) + ", " + format_number(hi / f) + "] " + ctx.joint_unit(model, k));
+        }
+        q[k] = std::clamp(v, lo, hi);
+      }
+    }
+  }
+  std::vector<Obstacle> out = robot_obstacles(ur, q, name + "/");
+  if (out.empty()) ctx.fail(file_node, "URDF '" + shorten(rel) + "' has no collision or visual solids to stand in the scene");
+  for (const Obstacle& ob : out) {
+    if (std::find(names.begin(), names.end(), ob.name) != names.end())
+      ctx.fail(n, "the obstacle name '" + shorten(ob.name) + "' (a link of robot '" + shorten(name) + "') is used twice");
+    names.push_back(ob.name);
+  }
+  return out;
+}
+
 Robot read_robot(const Context& ctx, const Map& top, std::string& stance, std::optional<ManikinSpec>& spec) {
   const YAML::Node node = top.require("robot");
   Map m(ctx, node, "robot");
+  if (m.has("urdf")) {
+    if (m.has("preset")) ctx.fail(*m.find("preset"), "give either 'robot.preset' or 'robot.urdf', not both");
+    return read_urdf_robot(ctx, m).robot;
+  }
+  if (!m.has("preset"))
+    ctx.fail(node, "missing required key 'preset' in 'robot' (" + [] {
+      std::string l;
+      for (const auto& p : kPresets) l += (l.empty() ? "" : ", ") + p;
+      return l;
+    }() + "), or 'urdf' (a URDF file)");
   const std::string preset = ctx.choice(m.require("preset"), "robot preset", kPresets);
   const std::string context = " for robot preset " + preset;
   const auto build = [&](auto&& make) {
@@ -324,9 +468,9 @@ Robot read_robot(const Context& ctx, const Map& top, std::string& stance, std::o
 
 Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::vector<std::string>& names) {
   const std::string path = item_path("obstacles", i);
-  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, cylinder, capsule, mesh)");
+  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, cylinder, capsule, mesh, robot)");
   const std::string type =
-      ctx.choice(m.require("type"), "obstacle type", {"box", "triangle", "sphere", "cylinder", "capsule", "mesh"});
+      ctx.choice(m.require("type"), "obstacle type", {"box", "triangle", "sphere", "cylinder", "capsule", "mesh", "robot"});
   const std::string context = " for an obstacle of type " + type;
   std::string name = type + std::to_string(i + 1);
   YAML::Node name_node = n;
@@ -452,6 +596,77 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
   return build([&] { return make_mesh(name, std::move(vertices), std::move(triangles), pose); });
 }
 
+// Whether an obstacle item is a STEP or IGES file ({type: mesh, file: x.step}): one item,
+// one obstacle per part (read_cad_obstacles).
+bool is_cad_obstacle(const YAML::Node& n) {
+  if (!n.IsMap()) return false;
+  const YAML::Node type = n["type"], file = n["file"];
+  return type && type.IsScalar() && type.Scalar() == "mesh" && file && file.IsScalar() && is_cad_file(file.Scalar());
+}
+
+// {type: mesh, file: housing.step, parts: [bracket, panel], deflection: 0.5 mm,
+//  angular_deflection: 20 deg, units: mm, scale, position, rotation, name}: the file's parts
+// through Open CASCADE (cad_file.hpp), each an obstacle named as in the file's assembly tree
+// ("<name>/<part>" when the item has a name). `units` replaces the unit the file declares;
+// without it the file's own unit is used (the scenario's `units` do not apply to the file).
+std::vector<Obstacle> read_cad_obstacles(const Context& ctx, const YAML::Node& n, size_t i,
+                                         std::vector<std::string>& names) {
+  const std::string path = item_path("obstacles", i);
+  Map m(ctx, n, path, "a map with a 'type' (box, triangle, sphere, cylinder, capsule, mesh, robot)");
+  m.allow({"type", "name", "file", "parts", "deflection", "angular_deflection", "units", "scale", "position", "rotation"},
+          " for an obstacle of type mesh read from a STEP or IGES file");
+  const YAML::Node file_node = m.require("file");
+  const std::string rel = ctx.text(file_node, m.path("file"));
+  std::string prefix;
+  YAML::Node name_node = file_node;
+  if (auto v = m.find("name")) {
+    prefix = ctx.text(*v, m.path("name"));
+    name_node = *v;
+    if (prefix.empty()) ctx.fail(*v, "'" + m.path("name") + "' must not be empty");
+  }
+  CadFileOptions opt;
+  std::vector<YAML::Node> part_nodes;
+  if (auto p = m.find("parts")) {
+    const auto items = ctx.list(*p, m.path("parts"), "part names of the file", 1, 100000);
+    for (size_t k = 0; k < items.size(); ++k) {
+      opt.parts.push_back(ctx.text(items[k], item_path(m.path("parts"), k)));
+      part_nodes.push_back(items[k]);
+    }
+  }
+  // The tessellation's chordal tolerance: 1 um to 10 cm (finer would only make triangles).
+  if (auto d = m.find("deflection")) opt.linear_deflection = ctx.length_in(*d, m.path("deflection"), 1e-6, 0.1);
+  if (auto a = m.find("angular_deflection"))
+    opt.angular_deflection = ctx.angle_in(*a, m.path("angular_deflection"), 1e-3, 3.14159265358979323846);
+  if (auto u = m.find("units")) {
+    const std::string unit = ctx.choice(*u, m.path("units"), {"mm", "cm", "m", "in"});
+    opt.unit = unit == "mm" ? 0.001 : unit == "cm" ? 0.01 : unit == "in" ? 0.0254 : 1.0;
+  }
+  if (auto sc = m.find("scale")) opt.scale = ctx.number_in(*sc, m.path("scale"), 1e-6, 1e6);
+  if (auto p = m.find("position")) opt.pose.translation() = ctx.point(*p, m.path("position"));
+  if (auto r = m.find("rotation")) opt.pose.linear() = ctx.rotation(*r, m.path("rotation"));
+  CadFile cad;
+  try {
+    std::filesystem::path full(rel);
+    if (full.is_relative() && ctx.file != "<string>") full = std::filesystem::path(ctx.file).parent_path() / full;
+    cad = load_cad_file(full.string(), opt);
+  } catch (const CadPartMissing& e) {
+    ctx.fail(part_nodes.at(e.index()), "CAD file '" + shorten(rel) + "': " + e.message());
+  } catch (const InputError& e) {
+    ctx.fail(file_node, "CAD file '" + shorten(rel) + "': " + e.message());
+  }
+  std::vector<Obstacle> out;
+  for (CadPart& p : cad.parts) {
+    Obstacle o = std::move(p.obstacle);
+    if (!prefix.empty()) o.name = prefix + "/" + o.name;
+    if (std::find(names.begin(), names.end(), o.name) != names.end())
+      ctx.fail(name_node, "the obstacle name '" + shorten(o.name) + "' (a part of CAD file '" + shorten(rel) +
+                              "') is used twice" + (prefix.empty() ? " (give the item a 'name' to prefix its parts)" : ""));
+    names.push_back(o.name);
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
 std::vector<int> read_active(const Context& ctx, const YAML::Node& v, const std::string& what,
                              const KinematicModel& km) {
   std::vector<std::string> known;
@@ -522,8 +737,10 @@ void read_planner(const Context& ctx, const Map& top, Scenario& s) {
   }
 }
 
+// `start`: the scenario's start posture, which a guide from a motion file keeps for the joints
+// the file does not set.
 ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const std::string& path,
-                                 const KinematicModel& model) {
+                                 const KinematicModel& model, const VecX& start) {
   Map m(ctx, n, path, "a map like {on_stall: 1, set_step: 0.06 rad}");
   const std::vector<std::string> actions = {"set_step", "set_posture", "follow_guide"};
   m.allow({"on_stall", "set_step", "set_posture", "follow_guide", "note", "source"});
@@ -559,11 +776,29 @@ ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const 
   } else {
     const YAML::Node g = *m.find("follow_guide");
     Map gm(ctx, g, m.path("follow_guide"), "a map with 'postures' or 'points'");
-    gm.allow({"postures", "points"});
-    if (gm.has("postures") == gm.has("points"))
-      ctx.fail(g, "'" + m.path("follow_guide") + "' needs exactly one of 'postures' (joint values) or 'points' "
-                  "(end-effector positions)");
-    if (auto ps = gm.find("postures")) {
+    gm.allow({"postures", "points", "mot", "every", "unmatched"});
+    if (static_cast<int>(gm.has("postures")) + static_cast<int>(gm.has("points")) + static_cast<int>(gm.has("mot")) != 1)
+      ctx.fail(g, "'" + m.path("follow_guide") + "' needs exactly one of 'postures' (joint values), 'points' "
+                  "(end-effector positions) or 'mot' (an OpenSim motion file)");
+    if (!gm.has("mot"))
+      for (const char* k : {"every", "unmatched"})
+        if (auto v = gm.find(k)) ctx.fail(*v, "'" + gm.path(k) + "' goes with 'mot'");
+    if (auto mf = gm.find("mot")) {
+      // The motion's rows as guide postures (every `every`-th; the joints it lacks as at the start).
+      iv.kind = Intervention::Kind::follow_postures;
+      const ScenarioMot mot = read_scenario_mot(ctx, *mf, gm.path("mot"), gm.find("unmatched"), model);
+      const int every = gm.has("every") ? static_cast<int>(ctx.whole(*gm.find("every"), gm.path("every"), 1, 1000000)) : 1;
+      const VecX base = start.size() == model.num_dof()
+                            ? start
+                            : VecX::Zero(model.num_dof()).cwiseMax(model.lower_limits()).cwiseMin(model.upper_limits()).eval();
+      try {
+        iv.postures = mot_postures(mot.table, mot.columns, model, base, every);
+      } catch (const InputError& e) {
+        ctx.fail(*mf, "OpenSim motion '" + shorten(ctx.text(*mf, gm.path("mot"))) + "' (line " + std::to_string(e.line()) + "): " + e.message());
+      }
+      if (iv.postures.size() > 10000)
+        ctx.fail(*mf, "the guide has " + std::to_string(iv.postures.size()) + " postures: give 'every' to take fewer (at most 10000)");
+    } else if (auto ps = gm.find("postures")) {
       iv.kind = Intervention::Kind::follow_postures;
       const auto items = ctx.list(*ps, gm.path("postures"), "postures", 1, std::numeric_limits<size_t>::max());
       for (size_t k = 0; k < items.size(); ++k) iv.postures.push_back(ctx.posture(items[k], item_path(gm.path("postures"), k), model));
@@ -594,9 +829,31 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
   VecX q = s.robot.neutral;
   std::vector<std::string> joints;
   for (int k = 0; k < model.num_dof(); ++k) joints.push_back(model.joint(model.frame_of_dof(k)).name);
+  if (auto mf = m.find("mot")) {
+    // start: {mot: FILE, time: 0.5 s, unmatched: ignore}: the motion's posture at that time
+    // (its first row without one), over the neutral posture; joints given by name win.
+    const ScenarioMot mot = read_scenario_mot(ctx, *mf, "start.mot", m.find("unmatched"), model);
+    const double t = m.has("time") ? ctx.duration(*m.find("time"), "start.time") : mot.table.times.front();
+    VecX over = q;
+    if (auto p = m.find("posture")) {
+      if (!manikin) ctx.fail(*p, "'start.posture' names a posture of the manikin; this robot has none");
+      over = manikin_posture(model, ctx.choice(*p, "start posture", kManikinPostures));
+    }
+    try {
+      const VecX from_file = mot_posture(mot.table, mot.columns, model, t, over);
+      for (int k = 0; k < model.num_dof(); ++k)
+        if (!m.has(joints[static_cast<size_t>(k)])) q[k] = from_file[k];
+    } catch (const InputError& e) {
+      ctx.fail(*mf, "OpenSim motion '" + shorten(mf->Scalar()) + "' (line " + std::to_string(e.line()) + "): " + e.message());
+    }
+  } else {
+    for (const char* k : {"time", "unmatched"})
+      if (auto v = m.find(k)) ctx.fail(*v, std::string("'start.") + k + "' goes with 'start.mot'");
+  }
   for (const Map::Entry& e : m.entries()) {
-    if (e.key == "hands") continue;  // an intent, read by read_start_intent
+    if (e.key == "hands" || e.key == "mot" || e.key == "time" || e.key == "unmatched") continue;  // read above / by read_start_intent
     if (e.key == "posture") {
+      if (m.has("mot")) continue;  // under the motion, above
       if (!manikin) ctx.fail(e.key_node, "'start.posture' names a posture of the manikin; this robot has none");
       const VecX base = manikin_posture(model, ctx.choice(e.value, "start posture", kManikinPostures));
       // joints given by name win over the posture, wherever they stand in the map
@@ -609,6 +866,7 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
       std::vector<std::string> known = joints;
       known.push_back("posture");
       known.push_back("hands");
+      known.push_back("mot");
       ctx.fail(e.key_node, "unknown joint '" + shorten(e.key) + "' in 'start'" + suggestion(e.key, known));
     }
     const int k = static_cast<int>(it - joints.begin());
@@ -1009,7 +1267,17 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
   if (auto o = top.find("obstacles"); o && !o->IsNull()) {
     const auto items = ctx.list(*o, "obstacles", "obstacles", 0, std::numeric_limits<size_t>::max());
     std::vector<std::string> names;
-    for (size_t i = 0; i < items.size(); ++i) s.scene.obstacles.push_back(read_obstacle(ctx, items[i], i, names));
+    for (size_t i = 0; i < items.size(); ++i) {
+      if (is_robot_obstacle(items[i])) {
+        for (Obstacle& part : read_robot_obstacles(ctx, items[i], i, names)) s.scene.obstacles.push_back(std::move(part));
+        continue;
+      }
+      if (!is_cad_obstacle(items[i])) {
+        s.scene.obstacles.push_back(read_obstacle(ctx, items[i], i, names));
+        continue;
+      }
+      for (Obstacle& part : read_cad_obstacles(ctx, items[i], i, names)) s.scene.obstacles.push_back(std::move(part));
+    }
   }
   read_planner(ctx, top, s);
 
@@ -1050,7 +1318,7 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
     const auto items = ctx.list(*iv, "interventions", "interventions", 0, std::numeric_limits<size_t>::max());
     for (size_t i = 0; i < items.size(); ++i) {
       if (items[i].IsMap() && items[i]["mocap"]) s.mocap.push_back(read_mocap_guide(ctx, items[i], item_path("interventions", i), s));
-      else s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model));
+      else s.interventions.push_back(read_intervention(ctx, items[i], item_path("interventions", i), model, s.start));
     }
   }
   if (auto ev = top.find("evaluation"); ev && !ev->IsNull()) read_evaluation(ctx, *ev, s);
@@ -1124,7 +1392,7 @@ ScriptedAction parse_intervention(const Scenario& scenario, const std::string& y
   ctx.angle_factor = scenario.angle_unit == "deg" ? pi / 180.0 : 1.0;
   try {
     const YAML::Node n = load_yaml(ctx, yaml_text);
-    return read_intervention(ctx, n, "intervention", scenario.robot.model);
+    return read_intervention(ctx, n, "intervention", scenario.robot.model, scenario.start);
   } catch (const YAML::Exception& e) {
     ctx.fail_at(e.mark, e.msg);
   }

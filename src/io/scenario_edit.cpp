@@ -1,6 +1,7 @@
 // Writing a scenario back as YAML (scenario_edit.hpp): the document of the file's own text,
 // changed node by node and emitted again by yaml-cpp, with every value in the file's units.
 #include "manikin/scenario_edit.hpp"
+#include "manikin/cad_file.hpp"
 
 #include "manikin/core.hpp"
 #include "manikin/text.hpp"
@@ -77,6 +78,13 @@ Found find_obstacle(const YAML::Node& root, const Scenario& s, const std::string
   std::vector<std::string> names;
   for (const Obstacle& o : s.scene.obstacles) names.push_back(o.name);
   const YAML::Node list = root["obstacles"];
+  // An item that names a STEP or IGES file is one obstacle per part (docs/cad.md): the items
+  // no longer match the obstacles one to one.
+  if (list && list.IsSequence())
+    for (const YAML::Node& item : list)
+      if (item.IsMap() && item["file"] && item["file"].IsScalar() && is_cad_file(item["file"].Scalar()))
+        throw InputError(s.file, 0, 0, "the scenario reads obstacles from the CAD file '" + shorten(item["file"].Scalar()) +
+                                           "': its obstacles cannot be edited in place; edit the scenario's YAML");
   if (!list || !list.IsSequence() || list.size() != s.scene.obstacles.size())
     throw InputError(s.file, 0, 0, "the scenario's obstacles do not match its file (was the file changed?)");
   for (size_t i = 0; i < names.size(); ++i)

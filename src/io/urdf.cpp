@@ -434,7 +434,9 @@ class Builder {
       for (const auto& v : link.visual_array)
         if (v && v->geometry) parts.emplace_back(to_pose(v->origin), v->geometry);
     int k = 0;
-    for (const auto& [T, g] : parts) {
+    for (const auto& part : parts) {
+      const Pose& T = part.first;  // not a structured binding: the lambda below captures it (clang 14)
+      const urdf::GeometrySharedPtr& g = part.second;
       ++k;
       if (frame < 0) {  // the root link does not move: its solids are obstacles of the scene's kind
         add_base_obstacle(link, parts.size() == 1 ? link.name : link.name + "." + std::to_string(k), T, *g);
