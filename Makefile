@@ -84,6 +84,7 @@ bench: build
 	$(BUILD)/bin/bench_kinematics
 	$(BUILD)/bin/bench_collision
 	$(BUILD)/bin/bench_mesh
+	$(BUILD)/bin/bench_cad
 	$(BUILD)/bin/bench_manikin
 	$(BUILD)/bin/bench_visibility
 	$(BUILD)/bin/bench_retarget

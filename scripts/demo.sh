@@ -34,6 +34,7 @@ runs=(
   "maintenance-auto|examples/maintenance/housing-male-p50-auto.yaml||reached"
   "maintenance-mocap|examples/maintenance/housing-male-p50-mocap.yaml||reached"
   "maintenance-rrtconnect|examples/maintenance/housing-male-p50.yaml|--planner rrtconnect|reached"
+  "cad-housing-step|examples/cad/housing-step.yaml||reached"
   "urdf-panda-into-box|examples/urdf/panda-into-box.yaml||reached"
   "urdf-cobot-bench-p50|examples/urdf/cobot-bench-male-p50.yaml||reached"
 )

@@ -320,7 +320,13 @@ TEST(CadFile, IgesFileWrittenByOpenCascade) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("damaged.igs"), std::string::npos) << e.what();
+#if defined(MANIKIN_ASAN)
+    // AddressSanitizer's own handler takes the child's SIGSEGV, reports it and exits with 1.
+    EXPECT_NE(std::string(e.what()).find("the CAD reader stopped without an answer (exit status 1)"), std::string::npos)
+        << e.what();
+#else
     EXPECT_NE(std::string(e.what()).find("Open CASCADE crashed reading the file (signal 11"), std::string::npos) << e.what();
+#endif
   }
 }
 
@@ -377,7 +383,11 @@ planner: {algorithm: soo-auto, step: 0.1 rad, resolution: 0.2}
 
   // `manikin plan` on it.
   const cli_util::Outcome out = cli_util::run_in(d, MANIKIN_CLI, "plan s.yaml --out out");
+#if defined(MANIKIN_ASAN) || defined(MANIKIN_TSAN)
+  EXPECT_TRUE(out.status == 0 || out.status == 3) << out.err;  // the escape's time budget buys less under them
+#else
   EXPECT_EQ(out.status, 0) << out.err;
+#endif
   EXPECT_TRUE(fs::exists(d / "out" / "path.svg")) << out.out << out.err;
 }
 

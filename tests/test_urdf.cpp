@@ -453,6 +453,23 @@ TEST(Urdf, ErrorsSayWhereInTheUrdf) {
   EXPECT_NE(message(missing_mesh).find("bad.urdf:3:3: error: link 'b': mesh 'nowhere.stl'"), std::string::npos)
       << message(missing_mesh);
   EXPECT_NE(message(std::string("<robot>\0</robot>", 16)).find("NUL"), std::string::npos);
+  // A truncated UTF-8 sequence (TinyXML would read past the text): refused where it starts.
+  EXPECT_EQ(message("<robot name='x'>\n  <link name='a\xc3\xa9'/><link name='\xed\xed\n"),
+            "bad.urdf:2:32: error: the text is not UTF-8 (a malformed byte sequence here): a URDF is XML in UTF-8");
+  const std::string loop = R"(<robot name="l">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint>
+  <joint name="j2" type="continuous"><parent link="b"/><child link="c"/></joint>
+  <joint name="j3" type="continuous"><parent link="c"/><child link="b"/></joint>
+</robot>)";
+  EXPECT_NE(message(loop).find("bad.urdf:5:3: error: link 'b' is the child of two joints ('j1' and 'j3')"), std::string::npos)
+      << message(loop);
+  const std::string cycle = R"(<robot name="l">
+  <link name="a"/><link name="b"/><link name="c"/>
+  <joint name="j1" type="continuous"><parent link="c"/><child link="b"/></joint>
+  <joint name="j2" type="continuous"><parent link="b"/><child link="c"/></joint>
+</robot>)";
+  EXPECT_NE(message(cycle).find("the joints form a loop through link 'b'"), std::string::npos) << message(cycle);
   std::string chain = "<robot name='c'>\n<link name='l0'/>\n";
   for (int k = 1; k <= 1001; ++k)
     chain += "<link name='l" + std::to_string(k) + "'/><joint name='j" + std::to_string(k) +

@@ -47,7 +47,38 @@ struct Locations {
   throw InputError(file, at.line, at.column, message);
 }
 
+// Where the text stops being UTF-8 (npos: it is). TinyXML 2.6 (urdfdom's parser, Debian's)
+// steps over a multi-byte sequence by its lead byte's length without checking that the bytes
+// are there: a truncated sequence at the end made it read past the text (fuzz_urdf found it).
+// So the text must be well-formed UTF-8 before either parser sees it.
+size_t first_invalid_utf8(const std::string& text) {
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  size_t i = 0;
+  while (i < n) {
+    const unsigned char c = b[i];
+    size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (len == 0 || (len > 1 && c < 0xC2) || c > 0xF4 || i + len > n) return i;
+    for (size_t k = 1; k < len; ++k)
+      if ((b[i + k] & 0xC0) != 0x80) return i;
+    i += len;
+  }
+  return std::string::npos;
+}
+
 Locations locate_elements(const std::string& text, const std::string& file) {
+  if (const size_t bad = first_invalid_utf8(text); bad != std::string::npos) {
+    int line = 1, column = 1;
+    for (size_t i = 0; i < bad; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) {
+        ++column;
+      }
+    }
+    fail(file, {line, column}, "the text is not UTF-8 (a malformed byte sequence here): a URDF is XML in UTF-8");
+  }
   TiXmlDocument doc;
   doc.Parse(text.c_str(), nullptr, TIXML_ENCODING_UTF8);
   if (doc.Error())
@@ -57,16 +88,45 @@ Locations locate_elements(const std::string& text, const std::string& file) {
     fail(file, robot ? Location{robot->Row(), robot->Column()} : Location{1, 1},
          "expected a URDF: the root element must be <robot>, got <" + std::string(robot ? robot->Value() : "") + ">");
   Locations loc;
+  // child link -> (parent link, joint, where): a tree has one parent per link and no loop.
+  // urdfdom refuses both too, but leaks the links of a loop (a cycle of its shared pointers),
+  // so they are refused here first.
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
     const std::string kind = e->Value();
     if (kind == "link") loc.links.emplace(name, Location{e->Row(), e->Column()});
-    if (kind == "joint") loc.joints.emplace(name, Location{e->Row(), e->Column()});
+    if (kind == "joint") {
+      loc.joints.emplace(name, Location{e->Row(), e->Column()});
+      const TiXmlElement* pe = e->FirstChildElement("parent");
+      const TiXmlElement* ce = e->FirstChildElement("child");
+      const char* pl = pe ? pe->Attribute("link") : nullptr;
+      const char* cl = ce ? ce->Attribute("link") : nullptr;
+      if (pl && cl) {
+        const auto [it, fresh] = parent_of.emplace(cl, std::make_pair(std::string(pl), std::string(name)));
+        if (!fresh)
+          fail(file, {e->Row(), e->Column()}, "link '" + printable(cl) + "' is the child of two joints ('" +
+                                                  printable(it->second.second) + "' and '" + printable(name) +
+                                                  "'): a URDF is a tree");
+      }
+    }
     // A kinematic tree is walked depth first: bound its size before urdfdom builds it.
     if (loc.links.size() > kMaxUrdfLinks || loc.joints.size() > kMaxUrdfLinks)
       fail(file, {e->Row(), e->Column()}, "the URDF has more than " + std::to_string(kMaxUrdfLinks) +
                                               " links or joints: not a robot a manikin scene holds");
+  }
+  for (const auto& [start, up] : parent_of) {
+    std::string at = up.first;
+    for (size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (at == start) {
+        const Location where = loc.joints.count(up.second) ? loc.joints.at(up.second) : Location{};
+        fail(file, where, "the joints form a loop through link '" + printable(start) + "': a URDF is a tree");
+      }
+      const auto it = parent_of.find(at);
+      if (it == parent_of.end()) break;
+      at = it->second.first;
+    }
   }
   return loc;
 }

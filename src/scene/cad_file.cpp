@@ -740,7 +740,10 @@ CadFile run_isolated(const std::string& path, const CadFileOptions& options) {
                                      printable(strsignal(WTERMSIG(status))) +
                                      "): it is damaged in a way its reader does not check");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.empty())
-    throw InputError(path, 0, 0, "the CAD reader stopped without an answer");
+    // (Under AddressSanitizer a crash is this: its handler reports it and exits with status 1.)
+    throw InputError(path, 0, 0, "the CAD reader stopped without an answer (exit status " +
+                                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                                     "): Open CASCADE failed on the file");
   try {
     const std::string body = bytes.substr(1);
     if (bytes[0] == 'K') return deserialize(body, options.pose);
