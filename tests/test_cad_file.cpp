@@ -29,6 +29,7 @@
 #include <gp_Trsf.hxx>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -389,6 +390,16 @@ planner: {algorithm: soo-auto, step: 0.1 rad, resolution: 0.2}
   EXPECT_EQ(out.status, 0) << out.err;
 #endif
   EXPECT_TRUE(fs::exists(d / "out" / "path.svg")) << out.out << out.err;
+  // result.json reports the scene as read: each part and its tessellation's triangle count.
+  const nlohmann::json j = nlohmann::json::parse(cli_util::slurp(d / "out" / "result.json"));
+  ASSERT_EQ(j.at("obstacles").size(), 3u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(j["obstacles"][i]["name"], s.scene.obstacles[i].name);
+    EXPECT_EQ(j["obstacles"][i]["kind"], "mesh");
+    EXPECT_EQ(j["obstacles"][i]["triangles"].get<size_t>(), s.scene.obstacles[i].triangles.size());
+    EXPECT_GT(s.scene.obstacles[i].triangles.size(), 10u);
+  }
+  EXPECT_EQ(j["obstacles"][2]["kind"], "box");
 }
 
 TEST(CadFile, ScenarioErrorsAreLocated) {

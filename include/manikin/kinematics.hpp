@@ -125,10 +125,11 @@ struct MdhParameters {
   double alpha = 0.0, d = 0.0, theta = 0.0, r = 0.0;
 };
 // A rigid transform T as MDH rows whose product is T: one row where T has the MDH form (the
-// antecedent's x axis is a common normal of the two z axes), else two: Rot(z, theta1) Trans(z, r1) (along the antecedent's z to the common normal
-// of the two z axes), then a full row. Every rigid transform is such a product (the
-// common-normal construction of Denavit and Hartenberg); URDF's joint origins become frames
-// this way (io/urdf.cpp). The product equals T to rounding (about 1e-15).
+// antecedent's x axis is a common normal of the two z axes), else two: Rot(z, theta1)
+// Trans(z, r1), along the antecedent's z to the common normal of the two z axes, then a full
+// row. Every rigid transform is such a product (the common-normal construction of Denavit and
+// Hartenberg); URDF's joint origins become frames this way (io/urdf.cpp). The product equals T
+// to rounding (about 1e-15).
 std::vector<MdhParameters> mdh_decompose(const Pose& T);
 
 // Sine and cosine of n angles at once. Hand-written because neither the C library nor Eigen

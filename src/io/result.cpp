@@ -84,6 +84,17 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
   j["start"] = to_json(scenario.start);
   j["target"] = to_json(scenario.target);
   j["tolerance"] = scenario.tolerance;
+  // The scene as it was read: a CAD file's parts with their tessellation's triangle counts.
+  nlohmann::json obstacles = nlohmann::json::array();
+  for (const Obstacle& o : scenario.scene.obstacles) {
+    nlohmann::json oj;
+    oj["name"] = o.name;
+    oj["kind"] = o.kind == Obstacle::Kind::box ? "box" : o.kind == Obstacle::Kind::sphere ? "sphere" : "mesh";
+    if (o.kind == Obstacle::Kind::mesh) oj["triangles"] = o.triangles.size();
+    if (o.color) oj["color"] = {(*o.color)[0], (*o.color)[1], (*o.color)[2]};
+    obstacles.push_back(oj);
+  }
+  j["obstacles"] = obstacles;
 
   j["status"] = to_string(result.status);
   j["verdict"] = verdict_to_json(result.verdict);

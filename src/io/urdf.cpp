@@ -327,21 +327,28 @@ class Builder {
     return n;
   }
 
+  // Appends one row of these constant parameters after frame `parent`; returns its frame.
+  int add_row(const MdhParameters& p, std::string name, int parent, JointType type, double lower = -pi,
+              double upper = pi) {
+    MdhJoint J;
+    J.name = std::move(name);
+    J.antecedent = parent;
+    J.type = type;
+    J.alpha = p.alpha;
+    J.d = p.d;
+    J.theta = p.theta;
+    J.r = p.r;
+    J.lower = lower;
+    J.upper = upper;
+    rows_.push_back(J);
+    return static_cast<int>(rows_.size()) - 1;
+  }
+
   // Fixed rows whose product is T after frame `parent`; the last one is called `name`.
   int add_fixed(const Pose& T, int parent, const std::string& name, const std::string& aux) {
     const std::vector<MdhParameters> p = mdh_decompose(T);
-    for (size_t i = 0; i < p.size(); ++i) {
-      MdhJoint J;
-      J.name = i + 1 == p.size() ? name : unique(aux);
-      J.antecedent = parent;
-      J.type = JointType::fixed;
-      J.alpha = p[i].alpha;
-      J.d = p[i].d;
-      J.theta = p[i].theta;
-      J.r = p[i].r;
-      rows_.push_back(J);
-      parent = static_cast<int>(rows_.size()) - 1;
-    }
+    for (size_t i = 0; i < p.size(); ++i)
+      parent = add_row(p[i], i + 1 == p.size() ? name : unique(aux), parent, JointType::fixed);
     return parent;
   }
 
@@ -401,41 +408,21 @@ class Builder {
     Pose fixed = origin;
     fixed.linear() = origin.linear() * RB;
     const std::vector<MdhParameters> p = mdh_decompose(fixed);
-    for (size_t i = 0; i + 1 < p.size(); ++i) {
-      MdhJoint F;
-      F.name = unique(j.name + ".origin");
-      F.antecedent = parent;
-      F.type = JointType::fixed;
-      F.alpha = p[i].alpha;
-      F.d = p[i].d;
-      F.theta = p[i].theta;
-      F.r = p[i].r;
-      rows_.push_back(F);
-      parent = static_cast<int>(rows_.size()) - 1;
-    }
-    MdhJoint J;
-    J.name = j.name;  // the degree of freedom keeps the URDF's joint name
-    J.antecedent = parent;
-    J.type = j.type == urdf::Joint::PRISMATIC ? JointType::prismatic : JointType::revolute;
-    J.alpha = p.back().alpha;
-    J.d = p.back().d;
-    J.theta = p.back().theta;
-    J.r = p.back().r;
-    if (j.type == urdf::Joint::CONTINUOUS) {
-      J.lower = -pi;
-      J.upper = pi;
-    } else {
+    for (size_t i = 0; i + 1 < p.size(); ++i) parent = add_row(p[i], unique(j.name + ".origin"), parent, JointType::fixed);
+    const JointType type = j.type == urdf::Joint::PRISMATIC ? JointType::prismatic : JointType::revolute;
+    double lower = -pi, upper = pi;  // a continuous joint's
+    if (j.type != urdf::Joint::CONTINUOUS) {
       if (!j.limits) fail(file_, at_joint(j.name), "joint '" + j.name + "' needs a <limit lower=... upper=...>");
-      J.lower = j.limits->lower;
-      J.upper = j.limits->upper;
-      if (!(J.upper >= J.lower) || !std::isfinite(J.lower) || !std::isfinite(J.upper))
-        fail(file_, at_joint(j.name), "joint '" + j.name + "' has limits [" + format_number(J.lower) + ", " +
-                                          format_number(J.upper) + "]: expected lower <= upper");
-      if (J.type == JointType::revolute && J.upper - J.lower > 4 * pi + 0.01)
+      lower = j.limits->lower;
+      upper = j.limits->upper;
+      if (!(upper >= lower) || !std::isfinite(lower) || !std::isfinite(upper))
+        fail(file_, at_joint(j.name), "joint '" + j.name + "' has limits [" + format_number(lower) + ", " +
+                                          format_number(upper) + "]: expected lower <= upper");
+      if (type == JointType::revolute && upper - lower > 4 * pi + 0.01)
         fail(file_, at_joint(j.name), "joint '" + j.name + "' turns more than two full turns between its limits");
     }
-    rows_.push_back(J);
-    const int joint_frame = static_cast<int>(rows_.size()) - 1;
+    // The degree of freedom keeps the URDF's joint name.
+    const int joint_frame = add_row(p.back(), j.name, parent, type, lower, upper);
     // The child link's frame: the joint's turned back by RB^T (the link turns about the axis).
     Pose back = Pose::Identity();
     back.linear() = RB.transpose();

@@ -310,6 +310,8 @@ std::string render_perspective_svg(const CollisionModel& world, const VecX& q, c
       }
     } else {
       const bool convex = o.kind == Obstacle::Kind::box || o.convex;
+      // A CAD part's own colour, a third of the way to the neutral grey (svg.cpp does the same).
+      const Rgb base = o.color ? mix(Rgb{(*o.color)[0], (*o.color)[1], (*o.color)[2]}, kObstacleBase, 0.35) : kObstacleBase;
       for (const auto& t : m.t) {
         bool ok = true;
         for (int k = 0; k < 3; ++k)
@@ -323,7 +325,7 @@ std::string render_perspective_svg(const CollisionModel& world, const VecX& q, c
           if (n.dot(cam.c - mid) <= 0) continue;
         }
         if (!hides && hides_body(tri)) hides = true;
-        face(own, tri, kObstacleBase, "obstacle", title);
+        face(own, tri, base, "obstacle", title);
       }
     }
     if (own.empty()) continue;

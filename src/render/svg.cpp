@@ -1025,8 +1025,14 @@ SceneOrder draw_scene(std::string& out, const View& v, const std::vector<Obstacl
   const double dmin = so.order.empty() ? 0.0 : so.order.front().first;
   const double dmax = so.order.empty() ? 0.0 : so.order.back().first;
   for (const auto& [d, i] : so.order) {
-    const std::string fill =
-        dmax - dmin > 1e-6 ? hex(mix(kObstacleFar, kObstacleNear, (d - dmin) / (dmax - dmin))) : kObstacleFill;
+    // Depth shading: far obstacles darker. A CAD part with its own colour keeps it (mixed a
+    // third of the way to the neutral grey, so that the body stays the picture's subject).
+    const double t = dmax - dmin > 1e-6 ? (d - dmin) / (dmax - dmin) : 1.0;
+    std::string fill = dmax - dmin > 1e-6 ? hex(mix(kObstacleFar, kObstacleNear, t)) : kObstacleFill;
+    if (const auto& c = obstacles[i].o->color) {
+      const Rgb own = mix(Rgb{(*c)[0], (*c)[1], (*c)[2]}, kObstacleNear, 0.35);
+      fill = hex(mix(Rgb{0.8 * own.r, 0.8 * own.g, 0.8 * own.b}, own, t));
+    }
     draw_obstacle(out, v, obstacles[i], fill, false);
   }
   return so;

@@ -265,7 +265,9 @@ struct StudioServer::Impl {
     websocket::stream<beast::tcp_stream> ws;
     beast::flat_buffer buffer;
     std::deque<std::shared_ptr<const std::string>> out;
-    bool open = false;
+    // Written on the socket's strand, read by the hub's thread (hub_main) when it hands out an
+    // event: atomic (ThreadSanitizer saw the plain bool race in ThreadsStudio).
+    std::atomic<bool> open{false};
     Ws(Impl& s, tcp::socket&& socket) : srv(s), ws(std::move(socket)) {}
 
     void accept(http::request<http::string_body> req) {
