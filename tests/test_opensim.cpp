@@ -158,6 +158,9 @@ TEST(OpenSimMot, AsAStartAndAsAGuideInAScenario) {
   std::ofstream(dir / "mot-start.yaml") << start_yaml;
   const Scenario st = load_scenario((dir / "mot-start.yaml").string());
   EXPECT_LT((st.start - r.path[5]).cwiseAbs().maxCoeff(), 1e-8);
+  start_yaml.replace(start_yaml.find("time: 0.05"), std::string("time: 0.05").size(), "time: 0 s");
+  std::ofstream(dir / "mot-start0.yaml") << start_yaml;
+  EXPECT_LT((load_scenario((dir / "mot-start0.yaml").string()).start - r.path[0]).cwiseAbs().maxCoeff(), 1e-8);
 
   // A file whose columns are no joint of the robot: named, with the way out.
   std::ofstream(dir / "other.mot") << "x\nendheader\ntime\tr_elbow_flexion\tpelvis_tx\n0\t10\t0.1\n";

@@ -833,7 +833,12 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
     // start: {mot: FILE, time: 0.5 s, unmatched: ignore}: the motion's posture at that time
     // (its first row without one), over the neutral posture; joints given by name win.
     const ScenarioMot mot = read_scenario_mot(ctx, *mf, "start.mot", m.find("unmatched"), model);
-    const double t = m.has("time") ? ctx.duration(*m.find("time"), "start.time") : mot.table.times.front();
+    // A time on the file's clock (it may start anywhere, 0 included).
+    double t = mot.table.times.front();
+    if (auto tn = m.find("time")) {
+      t = ctx.physical(*tn, "start.time", "a time", {{"s", 1.0}, {"ms", 1e-3}, {"min", 60.0}, {"h", 3600.0}});
+      ctx.in_range(*tn, t, "start.time", -EvaluationRanges::max_duration, EvaluationRanges::max_duration, "s", 1.0);
+    }
     VecX over = q;
     if (auto p = m.find("posture")) {
       if (!manikin) ctx.fail(*p, "'start.posture' names a posture of the manikin; this robot has none");
