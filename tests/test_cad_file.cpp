@@ -8,6 +8,7 @@
 #include "manikin/study.hpp"
 
 #include "cli_util.hpp"
+#include "support.hpp"
 
 #include <BRepAlgoAPI_Cut.hxx>
 #include <BRepBuilderAPI_MakeEdge.hxx>
@@ -43,15 +44,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("manikin-cad-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-void write(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary) << bytes; }
+fs::path temp_dir() { return test_support::test_folder("cad"); }
+void write(const fs::path& p, const std::string& bytes) { test_support::write_text(p, bytes); }
 
 Eigen::AlignedBox3d bounds(const Obstacle& o) {
   Eigen::AlignedBox3d b;

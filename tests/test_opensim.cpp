@@ -2,6 +2,7 @@
 // located errors, a .mot as a start posture and as a guide, markers as TRC, and the CLI's
 // motion.mot / markers.trc agreeing with result.json.
 #include "cli_util.hpp"
+#include "support.hpp"
 #include "manikin/collision.hpp"
 #include "manikin/manikin.hpp"
 #include "manikin/mocap.hpp"
@@ -21,12 +22,7 @@ using namespace manikin;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("manikin-opensim-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return test_support::test_folder("opensim-" + name); }
 
 std::string error_of(const std::string& text) {
   try {

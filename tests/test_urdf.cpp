@@ -5,6 +5,7 @@
 #include "manikin/scenario_file.hpp"
 #include "manikin/study.hpp"
 #include "manikin/urdf.hpp"
+#include "support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,16 +19,8 @@ using namespace manikin;
 
 namespace {
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("manikin-urdf-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-void write(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+fs::path temp_dir(const std::string& name) { return test_support::test_folder("urdf-" + name); }
+void write(const fs::path& p, const std::string& text) { test_support::write_text(p, text); }
 
 // A UR5-like arm in the layout of ROS-Industrial's ur_description (joint origins with pitch
 // 90 degree turns, axes along y and z), with the UR5's published dimensions (m).

@@ -288,11 +288,15 @@ VecX row_posture(const MotTable& table, const MotColumns& columns, const Kinemat
     if (v < lo - 1e-6 || v > hi + 1e-6) {
       const double shown = revolute(model, d) ? 180.0 / pi : 1.0;
       const std::string unit = revolute(model, d) ? " deg" : " m";
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "'%s' = %.4g%s (as joint %s) is outside its limits [%.4g, %.4g]%s",
-                    table.columns[c].c_str(), v * shown, unit.c_str(), model.dof_names()[static_cast<size_t>(d)].c_str(),
-                    lo * shown, hi * shown, unit.c_str());
-      fail(table.file, table.lines[w < 0.5 ? a : b], 0, buf);
+      const auto g4 = [](double x) {
+        std::string s;
+        append(s, "%.4g", x);
+        return s;
+      };
+      fail(table.file, table.lines[w < 0.5 ? a : b], 0,
+           "'" + printable(table.columns[c]) + "' = " + g4(v * shown) + unit + " (as joint " +
+               model.dof_names()[static_cast<size_t>(d)] + ") is outside its limits [" + g4(lo * shown) + ", " +
+               g4(hi * shown) + "]" + unit);
     }
     q[d] = std::clamp(v, lo, hi);
   }

@@ -39,6 +39,36 @@ using namespace yaml_io;
 
 // ---- the parts of a scenario -------------------------------------------------------------
 
+// A file named in the scenario: relative to the scenario's folder.
+std::string scenario_relative(const Context& ctx, const std::string& rel) {
+  namespace fs = std::filesystem;
+  fs::path full(rel);
+  if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+  return full.string();
+}
+
+// An error inside a file the scenario names (a URDF, an OpenSim motion): at the scenario's
+// node, with the line and column in that file when it has them.
+[[noreturn]] void fail_in_file(const Context& ctx, const YAML::Node& at, const std::string& what, const InputError& e) {
+  std::string where;
+  if (e.line() > 0)
+    where = " (line " + std::to_string(e.line()) + (e.column() > 0 ? ", column " + std::to_string(e.column()) : "") + ")";
+  ctx.fail(at, what + where + ": " + e.message());
+}
+
+// A joint's value from the file, within the joint's limits (1e-9 of slack, then clamped).
+double joint_in_limits(const Context& ctx, const YAML::Node& n, const std::string& what, const KinematicModel& model,
+                       int k) {
+  const double v = ctx.joint_value(n, what, model, k);
+  const double lo = model.lower_limits()[k], hi = model.upper_limits()[k];
+  if (v < lo - 1e-9 || v > hi + 1e-9) {
+    const double f = ctx.joint_factor(model, k);
+    ctx.fail(n, "'" + what + "' = " + shorten(n.Scalar()) + " is outside the limits [" + format_number(lo / f) + ", " +
+                    format_number(hi / f) + "] " + ctx.joint_unit(model, k));
+  }
+  return std::clamp(v, lo, hi);
+}
+
 // {on_stall: 1, mocap: demo.trc, mapping: upper_body_13, subject: male P50}: the recording read
 // now (relative to the scenario), so a bad file is an error of this scenario.
 MocapGuide read_mocap_guide(const Context& ctx, const YAML::Node& n, const std::string& path, const Scenario& s) {
@@ -51,8 +81,7 @@ MocapGuide read_mocap_guide(const Context& ctx, const YAML::Node& n, const std::
   const YAML::Node fn = *m.find("mocap");
   g.file = ctx.text(fn, m.path("mocap"));
   namespace fs = std::filesystem;
-  fs::path full(g.file);
-  if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+  const fs::path full(scenario_relative(ctx, g.file));
   const std::string ext = lowercase(full.extension().string());
   if (ext != ".trc" && ext != ".c3d" && ext != ".bvh")
     ctx.fail(fn, "'" + m.path("mocap") + "' must be a .trc, .c3d or .bvh file, got '" + shorten(g.file) + "'");
@@ -219,14 +248,6 @@ int read_end_effector(const Context& ctx, const YAML::Node& n, const std::vector
   return static_cast<int>(it - frame_names.begin());
 }
 
-// A file named in the scenario: relative to the scenario's folder.
-std::string scenario_relative(const Context& ctx, const std::string& rel) {
-  namespace fs = std::filesystem;
-  fs::path full(rel);
-  if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
-  return full.string();
-}
-
 // An OpenSim motion named in the scenario, matched to the robot's joints: every column must
 // set a joint unless `unmatched: ignore` is given beside it.
 struct ScenarioMot {
@@ -240,9 +261,7 @@ ScenarioMot read_scenario_mot(const Context& ctx, const YAML::Node& file_node, c
   try {
     m.table = read_mot(scenario_relative(ctx, rel));
   } catch (const InputError& e) {
-    std::string where;
-    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + (e.column() > 0 ? ", column " + std::to_string(e.column()) : "") + ")";
-    ctx.fail(file_node, "OpenSim motion '" + shorten(rel) + "'" + where + ": " + e.message());
+    fail_in_file(ctx, file_node, "OpenSim motion '" + shorten(rel) + "'", e);
   }
   m.columns = match_mot_columns(m.table, model);
   bool ignore = false;
@@ -265,25 +284,27 @@ ScenarioMot read_scenario_mot(const Context& ctx, const YAML::Node& file_node, c
   return m;
 }
 
-// robot: {urdf: FILE, end_effector: LINK, base: {position, rotation}} (urdf.hpp).
-UrdfRobot read_urdf_robot(const Context& ctx, const Map& m) {
-  m.allow({"urdf", "end_effector", "base"}, " for a URDF robot");
-  const YAML::Node file_node = *m.find("urdf");
-  const std::string rel = ctx.text(file_node, "robot.urdf");
-  UrdfOptions o;
+// The URDF a map names under `urdf` (the robot, or an obstacle of type robot), placed by its
+// `base`. Faults of the URDF itself say where in it; the end effector's are the scenario's.
+UrdfRobot read_scenario_urdf(const Context& ctx, const Map& m, UrdfOptions o) {
+  const YAML::Node file_node = m.require("urdf");
+  const std::string rel = ctx.text(file_node, m.path("urdf"));
   const std::optional<YAML::Node> ee = m.find("end_effector");
-  if (ee) o.end_effector = ctx.text(*ee, "robot.end_effector");
+  if (ee) o.end_effector = ctx.text(*ee, m.path("end_effector"));
   if (auto b = m.find("base")) o.base = read_base(ctx, *b, false);
   try {
     return load_urdf(scenario_relative(ctx, rel), o);
   } catch (const InputError& e) {
-    // Faults of the URDF itself say where in it; the end effector's are the scenario's.
     if (e.line() == 0 && ee && e.message().find("end effector") != std::string::npos)
       ctx.fail(*ee, "URDF '" + shorten(rel) + "': " + e.message());
-    std::string where;
-    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) + ")";
-    ctx.fail(file_node, "URDF '" + shorten(rel) + "'" + where + ": " + e.message());
+    fail_in_file(ctx, file_node, "URDF '" + shorten(rel) + "'", e);
   }
+}
+
+// robot: {urdf: FILE, end_effector: LINK, base: {position, rotation}} (urdf.hpp).
+UrdfRobot read_urdf_robot(const Context& ctx, const Map& m) {
+  m.allow({"urdf", "end_effector", "base"}, " for a URDF robot");
+  return read_scenario_urdf(ctx, m, {});
 }
 
 // obstacles: [{type: robot, name: cobot, urdf: FILE, base: {...}, joints: {NAME: value} | [...]}]:
@@ -304,19 +325,11 @@ std::vector<Obstacle> read_robot_obstacles(const Context& ctx, const YAML::Node&
     name = ctx.text(*v, m.path("name"));
     if (name.empty()) ctx.fail(*v, "'" + m.path("name") + "' must not be empty");
   }
-  const YAML::Node file_node = m.require("urdf");
-  const std::string rel = ctx.text(file_node, m.path("urdf"));
   UrdfOptions o;
   o.require_end_effector = false;
-  if (auto b = m.find("base")) o.base = read_base(ctx, *b, false);
-  UrdfRobot ur;
-  try {
-    ur = load_urdf(scenario_relative(ctx, rel), o);
-  } catch (const InputError& e) {
-    std::string where;
-    if (e.line() > 0) where = " (line " + std::to_string(e.line()) + ", column " + std::to_string(e.column()) + ")";
-    ctx.fail(file_node, "URDF '" + shorten(rel) + "'" + where + ": " + e.message());
-  }
+  const UrdfRobot ur = read_scenario_urdf(ctx, m, o);
+  const YAML::Node file_node = m.require("urdf");
+  const std::string rel = file_node.Scalar();
   const KinematicModel& model = ur.robot.model;
   VecX q = ur.robot.neutral;
   if (auto j = m.find("joints")) {
@@ -328,15 +341,7 @@ std::vector<Obstacle> read_robot_obstacles(const Context& ctx, const YAML::Node&
       for (const Map::Entry& e : jm.entries()) {
         const int k = model.dof_index(e.key);
         if (k < 0) ctx.fail(e.key_node, "unknown joint '" + shorten(e.key) + "' of '" + shorten(rel) + "'" + suggestion(e.key, joints));
-        const std::string w = m.path("joints") + "." + e.key;
-        const double v = ctx.joint_value(e.value, w, model, k);
-        const double lo = model.lower_limits()[k], hi = model.upper_limits()[k];
-        if (v < lo - 1e-9 || v > hi + 1e-9) {
-          const double f = ctx.joint_factor(model, k);
-          ctx.fail(e.value, "'" + w + "' = " + shorten(e.value.Scalar()) + " is outside the limits [" +
-                                format_number(lo / f) + ", " + format_number(hi / f) + "] " + ctx.joint_unit(model, k));
-        }
-        q[k] = std::clamp(v, lo, hi);
+        q[k] = joint_in_limits(ctx, e.value, m.path("joints") + "." + e.key, model, k);
       }
     }
   }
@@ -546,9 +551,7 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
     // A CAD file through Assimp, in its own length unit, placed by position and rotation.
     m.allow({"type", "name", "file", "units", "scale", "position", "rotation"}, context);
     const std::string rel = ctx.text(*file_node, m.path("file"));
-    namespace fs = std::filesystem;
-    fs::path full(rel);
-    if (full.is_relative() && ctx.file != "<string>") full = fs::path(ctx.file).parent_path() / full;
+    const std::string full = scenario_relative(ctx, rel);
     MeshFileOptions opt;
     opt.scale = ctx.length_factor;
     if (auto u = m.find("units")) {
@@ -559,7 +562,7 @@ Obstacle read_obstacle(const Context& ctx, const YAML::Node& n, size_t i, std::v
     if (auto p = m.find("position")) opt.pose.translation() = ctx.point(*p, m.path("position"));
     if (auto r = m.find("rotation")) opt.pose.linear() = ctx.rotation(*r, m.path("rotation"));
     try {
-      return load_mesh_file(full.string(), name, opt);
+      return load_mesh_file(full, name, opt);
     } catch (const InputError& e) {
       ctx.fail(*file_node, "mesh file '" + shorten(rel) + "': " + e.message());
     }
@@ -636,7 +639,7 @@ std::vector<Obstacle> read_cad_obstacles(const Context& ctx, const YAML::Node& n
   // The tessellation's chordal tolerance: 1 um to 10 cm (finer would only make triangles).
   if (auto d = m.find("deflection")) opt.linear_deflection = ctx.length_in(*d, m.path("deflection"), 1e-6, 0.1);
   if (auto a = m.find("angular_deflection"))
-    opt.angular_deflection = ctx.angle_in(*a, m.path("angular_deflection"), 1e-3, 3.14159265358979323846);
+    opt.angular_deflection = ctx.angle_in(*a, m.path("angular_deflection"), 1e-3, pi);
   if (auto u = m.find("units")) {
     const std::string unit = ctx.choice(*u, m.path("units"), {"mm", "cm", "m", "in"});
     opt.unit = unit == "mm" ? 0.001 : unit == "cm" ? 0.01 : unit == "in" ? 0.0254 : 1.0;
@@ -646,9 +649,7 @@ std::vector<Obstacle> read_cad_obstacles(const Context& ctx, const YAML::Node& n
   if (auto r = m.find("rotation")) opt.pose.linear() = ctx.rotation(*r, m.path("rotation"));
   CadFile cad;
   try {
-    std::filesystem::path full(rel);
-    if (full.is_relative() && ctx.file != "<string>") full = std::filesystem::path(ctx.file).parent_path() / full;
-    cad = load_cad_file(full.string(), opt);
+    cad = load_cad_file(scenario_relative(ctx, rel), opt);
   } catch (const CadPartMissing& e) {
     ctx.fail(part_nodes.at(e.index()), "CAD file '" + shorten(rel) + "': " + e.message());
   } catch (const InputError& e) {
@@ -794,7 +795,7 @@ ScriptedAction read_intervention(const Context& ctx, const YAML::Node& n, const 
       try {
         iv.postures = mot_postures(mot.table, mot.columns, model, base, every);
       } catch (const InputError& e) {
-        ctx.fail(*mf, "OpenSim motion '" + shorten(ctx.text(*mf, gm.path("mot"))) + "' (line " + std::to_string(e.line()) + "): " + e.message());
+        fail_in_file(ctx, *mf, "OpenSim motion '" + shorten(mf->Scalar()) + "'", e);
       }
       if (iv.postures.size() > 10000)
         ctx.fail(*mf, "the guide has " + std::to_string(iv.postures.size()) + " postures: give 'every' to take fewer (at most 10000)");
@@ -849,7 +850,7 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
       for (int k = 0; k < model.num_dof(); ++k)
         if (!m.has(joints[static_cast<size_t>(k)])) q[k] = from_file[k];
     } catch (const InputError& e) {
-      ctx.fail(*mf, "OpenSim motion '" + shorten(mf->Scalar()) + "' (line " + std::to_string(e.line()) + "): " + e.message());
+      fail_in_file(ctx, *mf, "OpenSim motion '" + shorten(mf->Scalar()) + "'", e);
     }
   } else {
     for (const char* k : {"time", "unmatched"})
@@ -875,14 +876,7 @@ VecX read_start(const Context& ctx, const YAML::Node& n, const Scenario& s) {
       ctx.fail(e.key_node, "unknown joint '" + shorten(e.key) + "' in 'start'" + suggestion(e.key, known));
     }
     const int k = static_cast<int>(it - joints.begin());
-    const double v = ctx.joint_value(e.value, "start." + e.key, model, k);
-    const double lo = model.lower_limits()[k], hi = model.upper_limits()[k];
-    if (v < lo - 1e-9 || v > hi + 1e-9) {
-      const double f = ctx.joint_factor(model, k);
-      ctx.fail(e.value, "'start." + e.key + "' = " + shorten(e.value.Scalar()) + " is outside the limits [" +
-                            format_number(lo / f) + ", " + format_number(hi / f) + "] " + ctx.joint_unit(model, k));
-    }
-    q[k] = std::clamp(v, lo, hi);
+    q[k] = joint_in_limits(ctx, e.value, "start." + e.key, model, k);
   }
   return q;
 }
@@ -1273,15 +1267,13 @@ Scenario read_scenario(const std::string& text, const std::string& file) {
     const auto items = ctx.list(*o, "obstacles", "obstacles", 0, std::numeric_limits<size_t>::max());
     std::vector<std::string> names;
     for (size_t i = 0; i < items.size(); ++i) {
-      if (is_robot_obstacle(items[i])) {
-        for (Obstacle& part : read_robot_obstacles(ctx, items[i], i, names)) s.scene.obstacles.push_back(std::move(part));
-        continue;
-      }
-      if (!is_cad_obstacle(items[i])) {
-        s.scene.obstacles.push_back(read_obstacle(ctx, items[i], i, names));
-        continue;
-      }
-      for (Obstacle& part : read_cad_obstacles(ctx, items[i], i, names)) s.scene.obstacles.push_back(std::move(part));
+      // A robot or a STEP/IGES file is one item and several obstacles; the rest one each.
+      const auto append = [&](std::vector<Obstacle> parts) {
+        for (Obstacle& part : parts) s.scene.obstacles.push_back(std::move(part));
+      };
+      if (is_robot_obstacle(items[i])) append(read_robot_obstacles(ctx, items[i], i, names));
+      else if (is_cad_obstacle(items[i])) append(read_cad_obstacles(ctx, items[i], i, names));
+      else s.scene.obstacles.push_back(read_obstacle(ctx, items[i], i, names));
     }
   }
   read_planner(ctx, top, s);

@@ -156,14 +156,14 @@ urdf::ModelInterfaceSharedPtr parse_model(const std::string& text, const std::st
   if (model) return model;
   std::string message = capture.errors.empty() ? "urdfdom could not read the model" : capture.errors.front();
   // Point at the link or joint the message names, when it names one.
-  Location at{1, 1};
-  for (const auto* table : {&loc.joints, &loc.links})
-    for (const auto& [name, where] : *table)
-      if (message.find("[" + name + "]") != std::string::npos || message.find("'" + name + "'") != std::string::npos) {
-        at = where;
-        break;
-      }
-  fail(file, at, "urdfdom rejects the model: " + printable(message));
+  const auto named_in_message = [&]() -> Location {
+    for (const auto* table : {&loc.joints, &loc.links})
+      for (const auto& [name, where] : *table)
+        if (message.find("[" + name + "]") != std::string::npos || message.find("'" + name + "'") != std::string::npos)
+          return where;
+    return {1, 1};
+  };
+  fail(file, named_in_message(), "urdfdom rejects the model: " + printable(message));
 }
 
 Pose to_pose(const urdf::Pose& p) {
