@@ -77,9 +77,7 @@ std::string lower_extension(const std::string& path) {
   const size_t dot = path.find_last_of('.');
   const size_t slash = path.find_last_of("/\\");
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot + 1);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
+  return lowercase(path.substr(dot + 1));
 }
 
 bool is_step_extension(const std::string& e) { return e == "step" || e == "stp"; }
