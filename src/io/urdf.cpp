@@ -271,7 +271,8 @@ class Builder {
       const auto it = link_frame_.find(options.end_effector);
       if (it == link_frame_.end()) {
         std::vector<std::string> names;
-        for (const auto& [n, f] : out_.link_frames) names.push_back(n);
+        for (const auto& [n, f] : out_.link_frames)
+          if (f >= 0) names.push_back(n);  // the root does not move: no end effector
         throw InputError(file_, 0, 0, "no link '" + printable(options.end_effector) + "' for the end effector" +
                                           suggestion(options.end_effector, names));
       }
