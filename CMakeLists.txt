@@ -93,8 +93,17 @@ manikin_layer(manikin_body body PUBLIC manikin_kinematics)
 # Motion capture: files (C3D, TRC, BVH) read by hand, no packaged library (mocap.hpp); the
 # retargeting onto a member (retarget.hpp); the live stream over UDP (Boost.Asio, header-only).
 manikin_layer(manikin_mocap mocap PUBLIC manikin_body PRIVATE Boost::headers nlohmann_json::nlohmann_json)
-manikin_layer(manikin_scene scene PRIVATE assimp::assimp ${MANIKIN_OCCT_LIBS})
-target_include_directories(manikin_scene SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
+# Open CASCADE only in the CAD reader's own executable (src/scene/occt/cad_reader.cpp), which
+# load_cad_file starts for each STEP or IGES file: found beside the program or library that
+# reads (bin/, the Python package), or here.
+add_executable(manikin_cad_reader ${CMAKE_SOURCE_DIR}/src/scene/occt/cad_reader.cpp)
+set_target_properties(manikin_cad_reader PROPERTIES OUTPUT_NAME manikin-cad-reader
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(manikin_cad_reader PRIVATE ${MANIKIN_WARNINGS})
+target_link_libraries(manikin_cad_reader PRIVATE manikin_scene ${MANIKIN_OCCT_LIBS})
+target_include_directories(manikin_cad_reader SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_compile_definitions(manikin_scene PRIVATE MANIKIN_CAD_READER_DIR="${CMAKE_BINARY_DIR}/bin")
 manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
 manikin_layer(manikin_plan plan PUBLIC manikin_collision manikin_mocap PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
 target_include_directories(manikin_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -145,6 +154,7 @@ add_executable(manikin_cli ${MANIKIN_CLI_SOURCES})
 set_target_properties(manikin_cli PROPERTIES OUTPUT_NAME manikin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(manikin_cli PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin_cli PRIVATE manikin CLI11::CLI11)
+add_dependencies(manikin_cli manikin_cad_reader)
 target_compile_definitions(manikin_cli PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}" MANIKIN_STUDIO_ASSETS="${MANIKIN_WEB_OUT}")
 if(TARGET studio_web)
   add_dependencies(manikin_cli studio_web)

@@ -29,6 +29,10 @@ target_compile_options(_manikin PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(_manikin PRIVATE manikin)
 target_compile_definitions(_manikin PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(_manikin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MANIKIN_PY_OUT})
+# The CAD reader's executable beside the module (load_cad_file looks there), and in the wheel.
+add_dependencies(_manikin manikin_cad_reader)
+add_custom_command(TARGET _manikin POST_BUILD
+                   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:manikin_cad_reader> ${MANIKIN_PY_OUT}/manikin-cad-reader)
 
 # The package's pure-Python files beside the module (copied again whenever one changes).
 file(GLOB MANIKIN_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/manikin/*.py

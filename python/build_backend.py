@@ -129,6 +129,12 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         if name.endswith((".py", ".pyi")) or name == "py.typed":
             files.append((f"{NAME}/{name}", open(os.path.join(pkg, name), "rb").read()))
     files.append((f"{NAME}/{os.path.basename(module)}", open(module, "rb").read()))
+    # The CAD reader's executable (STEP and IGES files are read in a process of its own).
+    reader = os.path.join(os.path.dirname(module), "manikin-cad-reader")
+    executables = set()
+    if os.path.exists(reader):
+        files.append((f"{NAME}/manikin-cad-reader", open(reader, "rb").read()))
+        executables.add(f"{NAME}/manikin-cad-reader")
     info = f"{NAME}-{version}.dist-info"
     files.append((f"{info}/METADATA", _metadata(version).encode()))
     wheel_text = f"Wheel-Version: 1.0\nGenerator: manikin build_backend\nRoot-Is-Purelib: false\nTag: {tag}\n"
@@ -139,7 +145,10 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     os.makedirs(wheel_directory, exist_ok=True)
     with zipfile.ZipFile(os.path.join(wheel_directory, wheel_name), "w", zipfile.ZIP_DEFLATED) as z:
         for arcname, data in files:
-            z.writestr(arcname, data)
+            info_ = zipfile.ZipInfo(arcname, date_time=(2020, 1, 1, 0, 0, 0))
+            info_.compress_type = zipfile.ZIP_DEFLATED
+            info_.external_attr = (0o755 if arcname in executables else 0o644) << 16
+            z.writestr(info_, data)
     return wheel_name
 
 

@@ -1,65 +1,26 @@
-// STEP and IGES files through Open CASCADE's XDE (cad_file.hpp, docs/cad.md).
+// STEP and IGES files (cad_file.hpp, docs/cad.md): the checks before Open CASCADE sees a file,
+// and the reader's own process. Open CASCADE itself is in the reader's executable,
+// manikin-cad-reader (src/scene/occt/cad_reader.cpp), so that nothing else loads its some 60
+// shared libraries (about 60 ms at every start of a program that links them), and so that its
+// crashes stay in a process of their own.
 #include "manikin/cad_file.hpp"
 #include "manikin/input_file.hpp"
 #include "manikin/text.hpp"
 
-#include <BRepBndLib.hxx>
-#include <BRepGProp.hxx>
-#include <BRepMesh_IncrementalMesh.hxx>
-#include <BRep_Tool.hxx>
-#include <Bnd_Box.hxx>
-#include <GProp_GProps.hxx>
-#include <IFSelect_ReturnStatus.hxx>
-#include <IGESControl_Controller.hxx>
-#include <IGESCAFControl_Reader.hxx>
-#include <IGESControl_Reader.hxx>
-#include <IGESData_GlobalSection.hxx>
-#include <IGESData_IGESModel.hxx>
-#include <Interface_Check.hxx>
-#include <Interface_CheckIterator.hxx>
-#include <Interface_InterfaceModel.hxx>
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
-#include <Poly_Triangulation.hxx>
-#include <Precision.hxx>
-#include <Quantity_Color.hxx>
-#include <STEPCAFControl_Controller.hxx>
-#include <STEPCAFControl_Reader.hxx>
-#include <STEPConstruct_UnitContext.hxx>
-#include <STEPControl_Reader.hxx>
-#include <Standard_Failure.hxx>
-#include <StepData_GlobalFactors.hxx>
-#include <StepData_StepModel.hxx>
-#include <StepGeom_GeomRepContextAndGlobUnitAssCtxAndGlobUncertaintyAssCtx.hxx>
-#include <StepGeom_GeometricRepresentationContextAndGlobalUnitAssignedContext.hxx>
-#include <StepRepr_GlobalUnitAssignedContext.hxx>
-#include <TCollection_AsciiString.hxx>
-#include <TDF_Label.hxx>
-#include <TDF_LabelSequence.hxx>
-#include <TDataStd_Name.hxx>
-#include <TDocStd_Document.hxx>
-#include <TopExp_Explorer.hxx>
-#include <TopLoc_Location.hxx>
-#include <TopoDS.hxx>
-#include <TopoDS_Face.hxx>
-#include <TopoDS_Shape.hxx>
-#include <UnitsMethods.hxx>
-#include <XCAFApp_Application.hxx>
-#include <XCAFDoc_ColorTool.hxx>
-#include <XCAFDoc_DocumentTool.hxx>
-#include <XCAFDoc_ShapeTool.hxx>
-#include <XSControl_WorkSession.hxx>
+#include "cad_wire.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
-#include <map>
-#include <mutex>
 #include <stdexcept>
-#include <unordered_map>
+#include <vector>
 
+#include <dlfcn.h>
+#include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -69,9 +30,7 @@
 
 namespace manikin {
 
-namespace {
-
-constexpr double kMaxCadExtent = 1000.0;  // m from the scene's origin, after unit and scale
+namespace cad_wire {
 
 std::string lower_extension(const std::string& path) {
   const size_t dot = path.find_last_of('.');
@@ -79,514 +38,6 @@ std::string lower_extension(const std::string& path) {
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   return lowercase(path.substr(dot + 1));
 }
-
-bool is_step_extension(const std::string& e) { return e == "step" || e == "stp"; }
-bool is_iges_extension(const std::string& e) { return e == "iges" || e == "igs"; }
-
-// The first and last few kilobytes of the file (its size checked already): enough to tell a
-// STEP or IGES file from anything else, and a truncated one from a whole one, before Open
-// CASCADE parses a byte of it.
-struct Ends {
-  std::string head, tail;
-};
-Ends read_ends(const std::string& path, std::uintmax_t size) {
-  constexpr std::uintmax_t kEnd = 4096;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open the CAD file");
-  Ends e;
-  e.head.resize(static_cast<size_t>(std::min(size, kEnd)));
-  in.read(e.head.data(), static_cast<std::streamsize>(e.head.size()));
-  if (static_cast<size_t>(in.gcount()) != e.head.size()) throw InputError(path, 0, 0, "cannot read the CAD file");
-  const std::uintmax_t from = size > kEnd ? size - kEnd : 0;
-  in.seekg(static_cast<std::streamoff>(from));
-  e.tail.resize(static_cast<size_t>(size - from));
-  in.read(e.tail.data(), static_cast<std::streamsize>(e.tail.size()));
-  if (static_cast<size_t>(in.gcount()) != e.tail.size()) throw InputError(path, 0, 0, "cannot read the CAD file");
-  return e;
-}
-
-std::string trim_copy(std::string s) {
-  const auto space = [](unsigned char c) { return std::isspace(c) != 0 || c == 0; };
-  while (!s.empty() && space(static_cast<unsigned char>(s.back()))) s.pop_back();
-  size_t b = 0;
-  while (b < s.size() && space(static_cast<unsigned char>(s[b]))) ++b;
-  return s.substr(b);
-}
-
-// ISO 10303-21: "ISO-10303-21;" first, "END-ISO-10303-21;" last.
-void check_step_text(const std::string& path, const Ends& e) {
-  const std::string head = trim_copy(e.head);
-  if (head.rfind("ISO-10303-21", 0) != 0)
-    throw InputError(path, 0, 0, "is not a STEP file: it does not begin with 'ISO-10303-21;' (ISO 10303-21)");
-  const std::string tail = trim_copy(e.tail);
-  if (tail.size() < 17 || tail.compare(tail.size() - 17, 17, "END-ISO-10303-21;") != 0)
-    throw InputError(path, 0, 0, "the STEP file is truncated or damaged: it does not end with 'END-ISO-10303-21;'");
-}
-
-// IGES: fixed 80-column records, the section letter in column 73 (S start, G global, D, P, T
-// terminate last).
-void check_iges_text(const std::string& path, const Ends& e) {
-  const std::string first = e.head.substr(0, e.head.find('\n'));
-  if (first.size() < 73 || (first[72] != 'S' && first[72] != 'G' && first[72] != 'F'))
-    throw InputError(path, 0, 0, "is not an IGES file: its first record has no section letter (S) in column 73");
-  std::string tail = trim_copy(e.tail);
-  const size_t nl = tail.find_last_of('\n');
-  const std::string last = nl == std::string::npos ? tail : tail.substr(nl + 1);
-  if (last.size() < 73 || last[72] != 'T')
-    throw InputError(path, 0, 0, "the IGES file is truncated or damaged: its last record is not the terminate section (T)");
-}
-
-// Open CASCADE reports to its default messenger, which prints to the standard output; a
-// library must not (the CLI's stdout carries results). Removed once, for the process.
-void silence_occt() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    const Handle(Message_Messenger)& m = Message::DefaultMessenger();
-    Message_SequenceOfPrinters& printers = m->ChangePrinters();
-    printers.Clear();
-  });
-}
-
-std::string label_name(const TDF_Label& l) {
-  Handle(TDataStd_Name) n;
-  if (!l.FindAttribute(TDataStd_Name::GetID(), n)) return "";
-  const TCollection_AsciiString utf8(n->Get());  // UTF-8
-  std::string s(utf8.ToCString());
-  for (char& c : s)
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '_';  // names are printed
-  return trim_copy(s);
-}
-
-// OCCT's own names for an instance that has none: "=>[0:1:1:2]" (the link to its product) or
-// a bare number (the assembly usage's id). Such an instance is called by its product's name.
-bool meaningful_instance_name(const std::string& s) {
-  if (s.empty() || s.rfind("=>", 0) == 0) return false;
-  if (std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; })) return false;
-  if (s.size() > 4 && s.rfind("NAUO", 0) == 0 &&
-      std::all_of(s.begin() + 4, s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }))
-    return false;
-  return true;
-}
-
-struct Found {
-  TDF_Label label;       // the part's (product's) label
-  TopLoc_Location loc;   // where the assembly places it
-  std::string name;      // before making names unique
-  std::string path;
-  std::optional<std::array<double, 3>> instance_color;
-};
-
-std::optional<std::array<double, 3>> label_color(const Handle(XCAFDoc_ColorTool)& colors, const TDF_Label& l) {
-  Quantity_Color c;
-  if (colors->GetColor(l, XCAFDoc_ColorSurf, c) || colors->GetColor(l, XCAFDoc_ColorGen, c)) {
-    // The file's sRGB values (Quantity_TOC_sRGB): what the CAD tool shows.
-    Standard_Real r = 0, g = 0, b = 0;
-    c.Values(r, g, b, Quantity_TOC_sRGB);
-    return std::array<double, 3>{r, g, b};
-  }
-  return std::nullopt;
-}
-
-void collect(const Handle(XCAFDoc_ShapeTool)& shapes, const Handle(XCAFDoc_ColorTool)& colors, const TDF_Label& label,
-             const TopLoc_Location& loc, const std::string& name, const std::string& path,
-             std::optional<std::array<double, 3>> color, int depth, std::vector<Found>& out) {
-  if (depth > 64) throw InputError("", 0, 0, "the assembly tree is deeper than 64 levels at '" + path + "'");
-  if (shapes->IsAssembly(label)) {
-    TDF_LabelSequence components;
-    shapes->GetComponents(label, components, false);
-    for (Standard_Integer i = 1; i <= components.Length(); ++i) {
-      const TDF_Label& c = components.Value(i);
-      TDF_Label ref;
-      if (!shapes->GetReferredShape(c, ref)) continue;
-      const std::string own = label_name(c);
-      std::string n = meaningful_instance_name(own) ? own : label_name(ref);
-      auto col = label_color(colors, c);
-      if (!col) col = color;
-      collect(shapes, colors, ref, loc * XCAFDoc_ShapeTool::GetLocation(c), n, path.empty() ? n : path + "/" + n, col,
-              depth + 1, out);
-    }
-    return;
-  }
-  out.push_back({label, loc, name, path, color});
-}
-
-// The reader's own complaints about the entities it parsed (a damaged entity, a parameter of
-// the wrong type, a reference to nothing): a file with any is refused before the transfer,
-// which would follow the broken references (OCCT 7.6 dereferences a null point and crashes).
-void check_parsed_model(const std::string& path, XSControl_Reader& reader, const std::string& format) {
-  const Interface_CheckIterator checks = reader.WS()->ModelCheckList(false);
-  if (checks.IsEmpty(true)) return;
-  const Handle(Interface_InterfaceModel) model = reader.Model();
-  int failed = 0;
-  std::string first;
-  for (checks.Start(); checks.More(); checks.Next()) {
-    const Handle(Interface_Check)& c = checks.Value();
-    if (c.IsNull() || !c->HasFailed()) continue;
-    ++failed;
-    if (!first.empty()) continue;
-    const Standard_Integer num = checks.Number();
-    std::string where = "the file";
-    if (!model.IsNull() && num > 0 && num <= model->NbEntities()) {
-      const Handle(TCollection_HAsciiString) label = model->StringLabel(model->Value(num));
-      where = "entity " + (label.IsNull() ? std::to_string(num) : std::string(label->ToCString()));
-    }
-    first = where + ": " + printable(trim_copy(c->CFail(1)));
-  }
-  if (failed == 0) return;
-  throw InputError(path, 0, 0, "the " + format + " file is damaged: " + std::to_string(failed) +
-                                   (failed == 1 ? " entity fails" : " entities fail") + " to parse (" + first + ")");
-}
-
-// The file's declared length unit in m (0 when unknown), and its name.
-std::pair<double, std::string> step_file_unit(STEPControl_Reader& reader) {
-  double unit = 0.0;
-  const Handle(StepData_StepModel) model = reader.StepModel();
-  if (!model.IsNull()) {
-    for (Standard_Integer i = 1; i <= model->NbEntities() && unit == 0.0; ++i) {
-      const Handle(Standard_Transient) e = model->Value(i);
-      Handle(StepRepr_GlobalUnitAssignedContext) units;
-      if (auto a = Handle(StepGeom_GeomRepContextAndGlobUnitAssCtxAndGlobUncertaintyAssCtx)::DownCast(e); !a.IsNull())
-        units = a->GlobalUnitAssignedContext();
-      else if (auto b = Handle(StepGeom_GeometricRepresentationContextAndGlobalUnitAssignedContext)::DownCast(e); !b.IsNull())
-        units = b->GlobalUnitAssignedContext();
-      if (units.IsNull()) continue;
-      STEPConstruct_UnitContext uc;
-      if (uc.ComputeFactors(units) == 0 && uc.LengthDone())
-        // LengthFactor: the file's unit in the STEP translator's current unit, CascadeUnit (mm;
-        // a transfer into a document in m changes it for the process, hence read, not assumed).
-        unit = uc.LengthFactor() * StepData_GlobalFactors::Intance().CascadeUnit() * 1e-3;
-    }
-  }
-  TColStd_SequenceOfAsciiString lengths, angles, solid_angles;
-  reader.FileUnits(lengths, angles, solid_angles);
-  std::string name = lengths.IsEmpty() ? "" : std::string(lengths.First().ToCString());
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (name == "millimetre") name = "mm";
-  else if (name == "metre") name = "m";
-  else if (name == "centimetre") name = "cm";
-  else if (name == "inch") name = "in";
-  return {unit, name};
-}
-
-std::pair<double, std::string> iges_file_unit(IGESControl_Reader& reader) {
-  const Handle(IGESData_IGESModel) model = reader.IGESModel();
-  if (model.IsNull()) return {0.0, ""};
-  const IGESData_GlobalSection& g = model->GlobalSection();
-  const int flag = g.UnitFlag();
-  if (flag < 1 || flag > 11) return {0.0, ""};
-  // GetLengthFactorValue: the unit in mm.
-  const double unit = UnitsMethods::GetLengthFactorValue(flag) * 1e-3;
-  std::string name = g.UnitName().IsNull() ? "" : std::string(g.UnitName()->ToCString());
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (name == "in" || name == "inch") name = "in";
-  return {unit, name};
-}
-
-// Vertices merged by their exact coordinates: the faces of a solid share their edges' points.
-struct PointKey {
-  double x, y, z;
-  bool operator==(const PointKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct PointHash {
-  size_t operator()(const PointKey& p) const {
-    const std::hash<double> h;
-    return h(p.x) ^ (h(p.y) * 0x9e3779b97f4a7c15ULL) ^ (h(p.z) * 0xc2b2ae3d27d4eb4fULL);
-  }
-};
-
-// What is checked before Open CASCADE sees the file: the name, the options, the size, the head
-// and the tail.
-void check_before_occt(const std::string& path, const CadFileOptions& options) {
-  const std::string ext = lower_extension(path);
-  const bool step = is_step_extension(ext);
-  if (!step && !is_iges_extension(ext))
-    throw InputError(path, 0, 0, "is not a STEP (.step, .stp) or IGES (.iges, .igs) file name");
-  if (!(options.linear_deflection > 0.0) || !std::isfinite(options.linear_deflection))
-    throw InputError(path, 0, 0, "the linear deflection must be a positive length");
-  if (!(options.angular_deflection > 0.0) || !(options.angular_deflection <= 3.14159265358979323846))
-    throw InputError(path, 0, 0, "the angular deflection must be in (0, pi] rad");
-  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) throw InputError(path, 0, 0, "the scale must be a positive number");
-  if (options.unit && (!(*options.unit > 0.0) || !std::isfinite(*options.unit)))
-    throw InputError(path, 0, 0, "the unit must be a positive length");
-  const std::uintmax_t size = check_input_file(path, "CAD file", input_limit("CAD_BYTES", kMaxCadBytes), "CAD_BYTES");
-  if (size == 0) throw InputError(path, 0, 0, std::string("is empty: not a ") + (step ? "STEP" : "IGES") + " file");
-  const Ends ends = read_ends(path, size);
-  if (step) check_step_text(path, ends);
-  else check_iges_text(path, ends);
-}
-
-// The file through Open CASCADE (in the reader's own process: run_isolated).
-CadFile read_with_occt(const std::string& path, const CadFileOptions& options) {
-  const bool step = is_step_extension(lower_extension(path));
-  silence_occt();
-
-  CadFile out;
-  out.format = step ? "STEP" : "IGES";
-  Handle(TDocStd_Document) doc;
-  XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
-  // The document's length unit, set before the transfer: the readers convert the file's own
-  // unit into it (OCCT's session unit, mm, otherwise).
-  XCAFDoc_DocumentTool::SetLengthUnit(doc, 1.0);
-  struct Closer {
-    Handle(TDocStd_Document)& d;
-    ~Closer() {
-      if (!d.IsNull() && d->CanClose() == CDM_CCS_OK) d->Close();
-    }
-  } closer{doc};
-
-  if (step) {
-    STEPCAFControl_Reader reader;
-    reader.SetColorMode(true);
-    reader.SetNameMode(true);
-    reader.SetLayerMode(false);
-    reader.SetPropsMode(false);
-    reader.SetGDTMode(false);
-    reader.SetMatMode(false);
-    reader.SetViewMode(false);
-    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone)
-      throw InputError(path, 0, 0, "Open CASCADE cannot parse the STEP file (a syntax error in its entities)");
-    check_parsed_model(path, reader.ChangeReader(), "STEP");
-    if (reader.NbRootsForTransfer() == 0) throw InputError(path, 0, 0, "the STEP file holds no product or shape to read");
-    std::tie(out.file_unit, out.file_unit_name) = step_file_unit(reader.ChangeReader());
-    if (!reader.Transfer(doc)) throw InputError(path, 0, 0, "Open CASCADE cannot translate the STEP file's shapes");
-  } else {
-    IGESCAFControl_Reader reader;
-    reader.SetColorMode(true);
-    reader.SetNameMode(true);
-    reader.SetLayerMode(false);
-    if (reader.ReadFile(path.c_str()) != IFSelect_RetDone)
-      throw InputError(path, 0, 0, "Open CASCADE cannot parse the IGES file");
-    check_parsed_model(path, reader, "IGES");
-    std::tie(out.file_unit, out.file_unit_name) = iges_file_unit(reader);
-    if (reader.NbRootsForTransfer() == 0) throw InputError(path, 0, 0, "the IGES file holds no entity to translate");
-    if (!reader.Transfer(doc)) throw InputError(path, 0, 0, "Open CASCADE cannot translate the IGES file's entities");
-  }
-  // What the document's unit is after the transfer (m per document unit): read back, not
-  // assumed.
-  double doc_unit = 1.0;
-  if (!XCAFDoc_DocumentTool::GetLengthUnit(doc, doc_unit) || !(doc_unit > 0.0)) doc_unit = 1.0;
-
-  double factor = options.scale;  // scene m per document unit, before `doc_unit`
-  if (options.unit) {
-    if (!(out.file_unit > 0.0))
-      throw InputError(path, 0, 0, "the file declares no length unit that Open CASCADE reads, so 'units' cannot replace it");
-    factor *= *options.unit / out.file_unit;
-  }
-  factor *= doc_unit;
-
-  const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
-  const Handle(XCAFDoc_ColorTool) colors = XCAFDoc_DocumentTool::ColorTool(doc->Main());
-  TDF_LabelSequence roots;
-  shapes->GetFreeShapes(roots);
-  std::vector<Found> found;
-  for (Standard_Integer i = 1; i <= roots.Length(); ++i) {
-    const TDF_Label& r = roots.Value(i);
-    const std::string n = label_name(r);
-    if (shapes->IsAssembly(r)) {
-      collect(shapes, colors, r, XCAFDoc_ShapeTool::GetShape(r).Location(), n, n, label_color(colors, r), 0, found);
-      // The assembly's own location is in its shape; its parts' are relative to it.
-    } else {
-      found.push_back({r, TopLoc_Location(), n, n, std::nullopt});
-    }
-  }
-  // Parts without geometry to draw (points, curves, empty products) are left out.
-  std::vector<Found> parts;
-  for (Found& f : found) {
-    const TopoDS_Shape s = XCAFDoc_ShapeTool::GetShape(f.label);
-    if (s.IsNull()) continue;
-    TopExp_Explorer faces(s, TopAbs_FACE);
-    if (!faces.More()) continue;
-    parts.push_back(std::move(f));
-  }
-  if (parts.empty())
-    throw InputError(path, 0, 0, std::string("the ") + out.format +
-                                     " file holds no solid or surface (no face to tessellate: only points, curves or nothing)");
-
-  // Names: the tree's, "part<k>" for an unnamed one; repeated names numbered "-1", "-2", ...
-  std::map<std::string, int> count;
-  for (size_t k = 0; k < parts.size(); ++k) {
-    if (parts[k].name.empty()) parts[k].name = "part" + std::to_string(k + 1);
-    ++count[parts[k].name];
-  }
-  std::vector<std::string> names(parts.size()), bases(parts.size());
-  {
-    std::map<std::string, int> seen;
-    std::vector<std::string> taken;
-    for (size_t k = 0; k < parts.size(); ++k) {
-      bases[k] = parts[k].name;
-      if (count[bases[k]] == 1) names[k] = bases[k];
-    }
-    for (size_t k = 0; k < parts.size(); ++k) {
-      if (!names[k].empty()) continue;
-      std::string n;
-      do n = bases[k] + "-" + std::to_string(++seen[bases[k]]);
-      while (std::find(names.begin(), names.end(), n) != names.end());
-      names[k] = n;
-    }
-  }
-  out.all_parts = names;
-
-  // The parts asked for: a unique name, or the name copies share.
-  std::vector<bool> keep(parts.size(), options.parts.empty());
-  for (size_t w = 0; w < options.parts.size(); ++w) {
-    const std::string& want = options.parts[w];
-    bool any = false;
-    for (size_t k = 0; k < parts.size(); ++k)
-      if (names[k] == want || bases[k] == want) keep[k] = any = true;
-    if (!any) {
-      std::vector<std::string> known = names;
-      for (const std::string& b : bases)
-        if (std::find(known.begin(), known.end(), b) == known.end()) known.push_back(b);
-      throw CadPartMissing(path, "the file has no part named '" + shorten(want) + "'" + suggestion(want, known), w);
-    }
-  }
-
-  const std::uintmax_t max_triangles = input_limit("MESH_TRIANGLES", kMaxMeshTriangles);
-  std::uintmax_t total = 0;
-  const double deflection = options.linear_deflection / factor;  // in the document's unit
-  if (!(deflection > Precision::Confusion()))
-    throw InputError(path, 0, 0, "the deflection is finer than Open CASCADE's precision (" +
-                                     std::to_string(Precision::Confusion() * factor * 1e3) +
-                                     " mm at this unit and scale)");
-  for (size_t k = 0; k < parts.size(); ++k) {
-    if (!keep[k]) continue;
-    const Found& f = parts[k];
-    const TopoDS_Shape shape = XCAFDoc_ShapeTool::GetShape(f.label);
-    // Not in parallel: the reader's process is a fork (run_isolated), where a thread pool the
-    // parent had started has no threads.
-    BRepMesh_IncrementalMesh mesher(shape, deflection, false, options.angular_deflection, false);
-    if (!mesher.IsDone()) throw InputError(path, 0, 0, "Open CASCADE cannot tessellate part '" + names[k] + "'");
-
-    const gp_Trsf place = f.loc.Transformation();
-    std::vector<Vec3> vertices;
-    std::vector<std::array<int, 3>> triangles;
-    std::unordered_map<PointKey, int, PointHash> index;
-    std::map<std::array<double, 3>, double> face_color_area;
-    for (TopExp_Explorer ex(shape, TopAbs_FACE); ex.More(); ex.Next()) {
-      const TopoDS_Face& face = TopoDS::Face(ex.Current());
-      TopLoc_Location face_loc;
-      const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, face_loc);
-      if (tri.IsNull()) continue;  // a face BRepMesh could not mesh (degenerate): nothing to collide
-      total += static_cast<std::uintmax_t>(tri->NbTriangles());
-      if (total > max_triangles)
-        throw InputError(path, 0, 0, "the tessellation has more than " + std::to_string(max_triangles) +
-                                         " triangles (the limit; raise the deflection, or set MANIKIN_LIMIT_MESH_TRIANGLES)");
-      const gp_Trsf t = place * face_loc.Transformation();
-      std::vector<int> map(static_cast<size_t>(tri->NbNodes()) + 1, -1);
-      for (Standard_Integer n = 1; n <= tri->NbNodes(); ++n) {
-        const gp_Pnt p = tri->Node(n).Transformed(t);
-        const Vec3 x = factor * Vec3(p.X(), p.Y(), p.Z());
-        const Vec3 w = options.pose * x;
-        if (!w.allFinite()) throw InputError(path, 0, 0, "part '" + names[k] + "' has a non-finite point");
-        if (w.cwiseAbs().maxCoeff() > kMaxCadExtent)
-          throw InputError(path, 0, 0, "part '" + names[k] + "' has a point " + std::to_string(w.cwiseAbs().maxCoeff()) +
-                                           " m from the scene's origin, beyond " +
-                                           std::to_string(static_cast<int>(kMaxCadExtent)) + " m (are the units right?)");
-        const auto [it, added] = index.try_emplace(PointKey{x.x(), x.y(), x.z()}, static_cast<int>(vertices.size()));
-        if (added) vertices.push_back(x);
-        map[static_cast<size_t>(n)] = it->second;
-      }
-      const bool reversed = face.Orientation() == TopAbs_REVERSED;
-      double area = 0.0;
-      for (Standard_Integer j = 1; j <= tri->NbTriangles(); ++j) {
-        Standard_Integer a = 0, b = 0, c = 0;
-        tri->Triangle(j).Get(a, b, c);
-        if (reversed) std::swap(b, c);
-        const std::array<int, 3> idx{map[static_cast<size_t>(a)], map[static_cast<size_t>(b)], map[static_cast<size_t>(c)]};
-        if (idx[0] == idx[1] || idx[1] == idx[2] || idx[0] == idx[2]) continue;  // collapsed by the merge
-        triangles.push_back(idx);
-        const Vec3& p0 = vertices[static_cast<size_t>(idx[0])];
-        area += 0.5 * (vertices[static_cast<size_t>(idx[1])] - p0).cross(vertices[static_cast<size_t>(idx[2])] - p0).norm();
-      }
-      Quantity_Color c;
-      if (colors->GetColor(face, XCAFDoc_ColorSurf, c) || colors->GetColor(face, XCAFDoc_ColorGen, c)) {
-        Standard_Real r = 0, g = 0, b = 0;
-        c.Values(r, g, b, Quantity_TOC_sRGB);
-        face_color_area[{r, g, b}] += area;
-      }
-    }
-    if (triangles.empty()) throw InputError(path, 0, 0, "part '" + names[k] + "' has no triangles after tessellation");
-
-    CadPart part;
-    part.path = f.path.empty() ? names[k] : f.path;
-    part.triangles = triangles.size();
-    GProp_GProps props;
-    BRepGProp::VolumeProperties(shape, props);
-    part.exact_volume = std::abs(props.Mass()) * factor * factor * factor;
-    part.obstacle = make_mesh(names[k], std::move(vertices), std::move(triangles), options.pose);
-    // The colour: the instance's, else the part's, else the one covering most of its faces.
-    part.obstacle.color = f.instance_color ? f.instance_color : label_color(colors, f.label);
-    if (!part.obstacle.color && !face_color_area.empty()) {
-      const auto best = std::max_element(face_color_area.begin(), face_color_area.end(),
-                                         [](const auto& a, const auto& b) { return a.second < b.second; });
-      part.obstacle.color = best->first;
-    }
-    out.parts.push_back(std::move(part));
-  }
-  return out;
-}
-
-// Open CASCADE's exceptions as InputErrors naming the file.
-CadFile read_guarded(const std::string& path, const CadFileOptions& options) {
-  try {
-    return read_with_occt(path, options);
-  } catch (const CadPartMissing&) {
-    throw;
-  } catch (const InputError& e) {
-    if (e.file().empty()) throw InputError(path, 0, 0, e.message());
-    throw;
-  } catch (const Standard_Failure& e) {
-    const char* why = e.GetMessageString();
-    throw InputError(path, 0, 0, std::string("Open CASCADE failed on the file: ") + e.DynamicType()->Name() +
-                                     (why && *why ? std::string(": ") + why : std::string()));
-  } catch (const std::bad_alloc&) {
-    throw InputError(path, 0, 0, "Open CASCADE ran out of memory on the file");
-  }
-}
-
-// ---- the reader's own process ----------------------------------------------------------------
-// Open CASCADE 7.6's readers dereference null entities on some damaged files (an IGES loop whose
-// edge pointer is broken crashes inside IGESControl_Reader::ReadFile, before any check can
-// look at the model), and no exception is thrown that could be caught. So the whole of the
-// reading runs in a child process (fork), which sends the result back through a pipe: a crash
-// there is an InputError here, and the caller's process is never at OCCT's mercy. The child
-// runs only OCCT and this file's code, single-threaded, and leaves with _exit.
-
-void put_u64(std::string& b, std::uint64_t v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
-void put_f64(std::string& b, double v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); }
-void put_str(std::string& b, const std::string& s) {
-  put_u64(b, s.size());
-  b += s;
-}
-
-struct Reader {
-  const std::string& b;
-  size_t at = 0;
-  void need(size_t n) const {
-    if (b.size() - at < n) throw std::runtime_error("truncated");
-  }
-  std::uint64_t u64() {
-    need(8);
-    std::uint64_t v = 0;
-    std::memcpy(&v, b.data() + at, 8);
-    at += 8;
-    return v;
-  }
-  double f64() {
-    need(8);
-    double v = 0;
-    std::memcpy(&v, b.data() + at, 8);
-    at += 8;
-    return v;
-  }
-  std::string str() {
-    const std::uint64_t n = u64();
-    need(static_cast<size_t>(n));
-    std::string s = b.substr(at, static_cast<size_t>(n));
-    at += static_cast<size_t>(n);
-    return s;
-  }
-};
 
 std::string serialize(const CadFile& f) {
   std::string b;
@@ -656,38 +107,180 @@ CadFile deserialize(const std::string& bytes, const Pose& pose) {
   return f;
 }
 
-bool write_all(int fd, const std::string& b) {
-  size_t at = 0;
-  while (at < b.size()) {
-    const ssize_t n = ::write(fd, b.data() + at, b.size() - at);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    at += static_cast<size_t>(n);
+std::string encode_options(const CadFileOptions& o) {
+  std::string b;
+  put_f64(b, o.linear_deflection);
+  put_f64(b, o.angular_deflection);
+  put_u64(b, o.unit ? 1 : 0);
+  put_f64(b, o.unit.value_or(0.0));
+  put_f64(b, o.scale);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 4; ++k) put_f64(b, o.pose.matrix()(r, k));
+  put_u64(b, o.parts.size());
+  for (const std::string& p : o.parts) put_str(b, p);
+  static const char* digits = "0123456789abcdef";
+  std::string hex;
+  hex.reserve(2 * b.size());
+  for (unsigned char ch : b) {
+    hex += digits[ch >> 4];
+    hex += digits[ch & 15];
   }
-  return true;
+  return hex;
 }
 
-// OCCT's translators register themselves on first use (controllers, static parameters, the
-// XCAF application: some 25 ms). Done once here, before any fork, each child starts with it
-// done. It starts no thread.
-void prepare_occt() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    silence_occt();
-    STEPCAFControl_Controller::Init();
-    IGESControl_Controller::Init();
-    XCAFApp_Application::GetApplication();
-    // A reader of each kind made once: their work sessions load the protocols and the
-    // translators' static parameters.
-    STEPCAFControl_Reader step;
-    IGESCAFControl_Reader iges;
-  });
+CadFileOptions decode_options(const std::string& hex) {
+  if (hex.size() % 2 != 0) throw std::runtime_error("odd options");
+  std::string b(hex.size() / 2, '\0');
+  const auto nibble = [](char ch) -> int {
+    if (ch >= '0' && ch <= '9') return ch - '0';
+    if (ch >= 'a' && ch <= 'f') return ch - 'a' + 10;
+    throw std::runtime_error("bad options");
+  };
+  for (size_t i = 0; i < b.size(); ++i) b[i] = static_cast<char>(nibble(hex[2 * i]) * 16 + nibble(hex[2 * i + 1]));
+  Reader r{b};
+  CadFileOptions o;
+  o.linear_deflection = r.f64();
+  o.angular_deflection = r.f64();
+  const bool has_unit = r.u64() != 0;
+  const double unit = r.f64();
+  if (has_unit) o.unit = unit;
+  o.scale = r.f64();
+  for (int row = 0; row < 3; ++row)
+    for (int k = 0; k < 4; ++k) o.pose.matrix()(row, k) = r.f64();
+  const std::uint64_t n = r.u64();
+  r.need(static_cast<size_t>(std::min<std::uint64_t>(n, b.size())) * 8);
+  for (std::uint64_t k = 0; k < n; ++k) o.parts.push_back(r.str());
+  if (r.at != b.size()) throw std::runtime_error("trailing option bytes");
+  return o;
+}
+
+}  // namespace cad_wire
+
+namespace {
+
+using namespace cad_wire;
+
+// The first and last few kilobytes of the file (its size checked already): enough to tell a
+// STEP or IGES file from anything else, and a truncated one from a whole one, before Open
+// CASCADE parses a byte of it.
+struct Ends {
+  std::string head, tail;
+};
+Ends read_ends(const std::string& path, std::uintmax_t size) {
+  constexpr std::uintmax_t kEnd = 4096;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open the CAD file");
+  Ends e;
+  e.head.resize(static_cast<size_t>(std::min(size, kEnd)));
+  in.read(e.head.data(), static_cast<std::streamsize>(e.head.size()));
+  if (static_cast<size_t>(in.gcount()) != e.head.size()) throw InputError(path, 0, 0, "cannot read the CAD file");
+  const std::uintmax_t from = size > kEnd ? size - kEnd : 0;
+  in.seekg(static_cast<std::streamoff>(from));
+  e.tail.resize(static_cast<size_t>(size - from));
+  in.read(e.tail.data(), static_cast<std::streamsize>(e.tail.size()));
+  if (static_cast<size_t>(in.gcount()) != e.tail.size()) throw InputError(path, 0, 0, "cannot read the CAD file");
+  return e;
+}
+
+// ISO 10303-21: "ISO-10303-21;" first, "END-ISO-10303-21;" last.
+void check_step_text(const std::string& path, const Ends& e) {
+  const std::string head = trim_copy(e.head);
+  if (head.rfind("ISO-10303-21", 0) != 0)
+    throw InputError(path, 0, 0, "is not a STEP file: it does not begin with 'ISO-10303-21;' (ISO 10303-21)");
+  const std::string tail = trim_copy(e.tail);
+  if (tail.size() < 17 || tail.compare(tail.size() - 17, 17, "END-ISO-10303-21;") != 0)
+    throw InputError(path, 0, 0, "the STEP file is truncated or damaged: it does not end with 'END-ISO-10303-21;'");
+}
+
+// IGES: fixed 80-column records, the section letter in column 73 (S start, G global, D, P, T
+// terminate last).
+void check_iges_text(const std::string& path, const Ends& e) {
+  const std::string first = e.head.substr(0, e.head.find('\n'));
+  if (first.size() < 73 || (first[72] != 'S' && first[72] != 'G' && first[72] != 'F'))
+    throw InputError(path, 0, 0, "is not an IGES file: its first record has no section letter (S) in column 73");
+  std::string tail = trim_copy(e.tail);
+  const size_t nl = tail.find_last_of('\n');
+  const std::string last = nl == std::string::npos ? tail : tail.substr(nl + 1);
+  if (last.size() < 73 || last[72] != 'T')
+    throw InputError(path, 0, 0, "the IGES file is truncated or damaged: its last record is not the terminate section (T)");
+}
+
+// What is checked before Open CASCADE sees the file: the name, the options, the size, the head
+// and the tail.
+void check_before_occt(const std::string& path, const CadFileOptions& options) {
+  const std::string ext = lower_extension(path);
+  const bool step = is_step_extension(ext);
+  if (!step && !is_iges_extension(ext))
+    throw InputError(path, 0, 0, "is not a STEP (.step, .stp) or IGES (.iges, .igs) file name");
+  if (!(options.linear_deflection > 0.0) || !std::isfinite(options.linear_deflection))
+    throw InputError(path, 0, 0, "the linear deflection must be a positive length");
+  if (!(options.angular_deflection > 0.0) || !(options.angular_deflection <= 3.14159265358979323846))
+    throw InputError(path, 0, 0, "the angular deflection must be in (0, pi] rad");
+  if (!(options.scale > 0.0) || !std::isfinite(options.scale)) throw InputError(path, 0, 0, "the scale must be a positive number");
+  if (options.unit && (!(*options.unit > 0.0) || !std::isfinite(*options.unit)))
+    throw InputError(path, 0, 0, "the unit must be a positive length");
+  const std::uintmax_t size = check_input_file(path, "CAD file", input_limit("CAD_BYTES", kMaxCadBytes), "CAD_BYTES");
+  if (size == 0) throw InputError(path, 0, 0, std::string("is empty: not a ") + (step ? "STEP" : "IGES") + " file");
+  const Ends ends = read_ends(path, size);
+  if (step) check_step_text(path, ends);
+  else check_iges_text(path, ends);
+}
+
+// ---- the reader's own process ----------------------------------------------------------------
+// Open CASCADE 7.6's readers dereference null entities on some damaged files (an IGES loop whose
+// edge pointer is broken crashes inside IGESControl_Reader::ReadFile, before any check can
+// look at the model), and no exception is thrown that could be caught. So the reading runs in
+// a process of its own, the executable manikin-cad-reader, which sends the parts back through
+// a pipe: a crash there is an InputError here, and the caller's process is never at OCCT's
+// mercy. Between fork and exec the child calls only async-signal-safe functions, so a caller
+// with threads (the studio) is safe.
+
+// Where the reader is: $MANIKIN_CAD_READER; else beside the program or shared library holding
+// this code (the CLI and the tests in build/bin, the Python module in its package); else the
+// build's own bin folder.
+std::string find_cad_reader() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv("MANIKIN_CAD_READER"); env && *env) return env;
+  std::vector<fs::path> folders;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&find_cad_reader), &info) != 0 && info.dli_fname && *info.dli_fname) {
+    std::error_code ec;
+    const fs::path image = fs::canonical(info.dli_fname, ec);
+    if (!ec) folders.push_back(image.parent_path());
+  }
+  {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) folders.push_back(self.parent_path());
+  }
+#ifdef MANIKIN_CAD_READER_DIR
+  folders.emplace_back(MANIKIN_CAD_READER_DIR);
+#endif
+  for (const fs::path& f : folders) {
+    const fs::path p = f / "manikin-cad-reader";
+    if (::access(p.c_str(), X_OK) == 0) return p.string();
+  }
+  return "";
+}
+
+const std::string& cad_reader() {
+  static const std::string path = find_cad_reader();
+  return path;
 }
 
 CadFile run_isolated(const std::string& path, const CadFileOptions& options) {
-  prepare_occt();
+  const std::string& reader = cad_reader();
+  if (reader.empty())
+    throw InputError(path, 0, 0,
+                     "cannot read STEP or IGES files here: the CAD reader 'manikin-cad-reader' is not beside this "
+                     "program (set MANIKIN_CAD_READER to its path)");
+  // Everything the child needs is made before the fork.
+  const std::string encoded = encode_options(options);
+  char* const argv[] = {const_cast<char*>(reader.c_str()), const_cast<char*>(path.c_str()),
+                        const_cast<char*>(encoded.c_str()), nullptr};
   int fds[2];
-  if (::pipe(fds) != 0) throw InputError(path, 0, 0, std::string("cannot start the CAD reader: ") + std::strerror(errno));
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw InputError(path, 0, 0, std::string("cannot start the CAD reader: ") + std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
@@ -695,30 +288,12 @@ CadFile run_isolated(const std::string& path, const CadFileOptions& options) {
     ::close(fds[1]);
     throw InputError(path, 0, 0, std::string("cannot start the CAD reader: ") + std::strerror(err));
   }
-  if (pid == 0) {  // the child: read, answer, leave
-    ::close(fds[0]);
+  if (pid == 0) {  // the child: the pipe as its standard output, then the reader
     const struct rlimit no_core {0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);  // a crash on a damaged file is expected: no core dump
-    std::string answer;
-    try {
-      answer = "K" + serialize(read_guarded(path, options));
-    } catch (const CadPartMissing& e) {
-      answer = "P";
-      put_u64(answer, e.index());
-      put_str(answer, e.message());
-    } catch (const InputError& e) {
-      answer = "E";
-      put_str(answer, e.message());
-    } catch (const std::exception& e) {
-      answer = "E";
-      put_str(answer, std::string("the CAD reader failed: ") + e.what());
-    } catch (...) {
-      answer = "E";
-      put_str(answer, "the CAD reader failed with an unknown exception");
-    }
-    const bool sent = write_all(fds[1], answer);
-    ::close(fds[1]);
-    ::_exit(sent ? 0 : 1);
+    if (::dup2(fds[1], STDOUT_FILENO) < 0) ::_exit(126);
+    ::execv(reader.c_str(), argv);
+    ::_exit(127);
   }
   ::close(fds[1]);
   std::string bytes;
@@ -737,6 +312,8 @@ CadFile run_isolated(const std::string& path, const CadFileOptions& options) {
     throw InputError(path, 0, 0, "Open CASCADE crashed reading the file (signal " + std::to_string(WTERMSIG(status)) + ", " +
                                      printable(strsignal(WTERMSIG(status))) +
                                      "): it is damaged in a way its reader does not check");
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127 && bytes.empty())
+    throw InputError(path, 0, 0, "cannot start the CAD reader '" + printable(reader) + "'");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || bytes.empty())
     // (Under AddressSanitizer a crash is this: its handler reports it and exits with status 1.)
     throw InputError(path, 0, 0, "the CAD reader stopped without an answer (exit status " +
@@ -770,3 +347,4 @@ CadFile load_cad_file(const std::string& path, const CadFileOptions& options) {
 }
 
 }  // namespace manikin
+
