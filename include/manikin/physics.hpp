@@ -149,8 +149,6 @@ struct HandLoad {
 
 // Built once from a robot and a scene through its MJCF (make_mjcf, loaded from memory);
 // immutable afterwards. Every computation writes into a PhysicsData that one thread owns.
-// Models of the same MJCF text share one compiled model, and PhysicsData reuse the MuJoCo
-// data of finished ones (reset, as new): building both again costs what writing the text does.
 class PhysicsModel {
  public:
   // Throws std::invalid_argument with MuJoCo's message when MuJoCo rejects the model.
@@ -158,8 +156,6 @@ class PhysicsModel {
   ~PhysicsModel();
   PhysicsModel(PhysicsModel&&) noexcept;
   PhysicsModel& operator=(PhysicsModel&&) noexcept;
-  PhysicsModel(const PhysicsModel&);  // shares the compiled model
-  PhysicsModel& operator=(const PhysicsModel&);
 
   const Robot& robot() const;
   const std::string& mjcf() const;       // the text it was built from
@@ -173,13 +169,9 @@ class PhysicsModel {
 
   struct Impl;
   const Impl& impl() const { return *impl_; }
-  const std::shared_ptr<const Impl>& shared_impl() const { return impl_; }
 
  private:
-  // Shared by every PhysicsModel of the same MJCF text (a cache of the recent ones): the
-  // same text compiles to the same model, and a study builds a member's model again at every
-  // design point.
-  std::shared_ptr<const Impl> impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 class PhysicsData {

@@ -138,6 +138,9 @@ struct TaskOutcome {
   bool attempted = true;         // false when an earlier task failed
   int first_waypoint = 0;        // the task's part of PlanResult::path: [first, last]
   int last_waypoint = 0;
+  // That part is already shortcut_path's answer in the plan's world (soo-auto's path through an
+  // escape): shortcutting it again gives it back unchanged, so the timeline need not.
+  bool shortcut = false;
   int first_stall = 0;           // its stalls: PlanResult::stalls[first_stall, first_stall + stalls)
   int stalls = 0;
   int iterations = 0;

@@ -80,9 +80,10 @@ Timeline build_timeline(const Scenario& s, const CollisionModel& world, const Pl
       tl.task_end.push_back(t0);
       continue;
     }
-    // The task's part of the path, its staircase shortcut by straight collision-free moves.
-    std::vector<VecX> waypoints =
-        shortcut_path(world, std::vector<VecX>(plan.path.begin() + o.first_waypoint, plan.path.begin() + o.last_waypoint + 1));
+    // The task's part of the path, its staircase shortcut by straight collision-free moves
+    // (unless the planner did that already: shortcut_path of its own answer is that answer).
+    std::vector<VecX> waypoints(plan.path.begin() + o.first_waypoint, plan.path.begin() + o.last_waypoint + 1);
+    if (!o.shortcut) waypoints = shortcut_path(world, waypoints);
     if (waypoints.size() < 2) {
       tl.task_end.push_back(t0);
       continue;

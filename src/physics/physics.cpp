@@ -11,7 +11,6 @@
 #include <list>
 #include <mutex>
 #include <stdexcept>
-#include <tuple>
 
 #include "mjcf_names.hpp"
 
@@ -19,11 +18,6 @@ namespace manikin {
 
 using physics_detail::MjcfNames;
 
-// One compiled MJCF text: shared, read-only, by every PhysicsModel built from that text (the
-// text names and places every frame, joint, link and the end effector at round-trip
-// precision, so it determines all of this). The idle MuJoCo data of its PhysicsData are kept
-// for the next: making an mjData costs milliseconds (its arena is megabytes, written anew),
-// resetting one microseconds.
 struct PhysicsModel::Impl {
   Robot robot;
   std::string xml;
@@ -36,23 +30,13 @@ struct PhysicsModel::Impl {
   std::vector<bool> geom_scene;             // per MuJoCo geom: part of the scene
   std::vector<std::string> dof_names;
 
-  // Idle (d, scratch) pairs of finished PhysicsData, at most kMaxIdle.
-  static constexpr size_t kMaxIdle = 4;
-  mutable std::mutex idle_mutex;
-  mutable std::vector<std::pair<mjData*, mjData*>> idle;
-
   ~Impl() {
-    for (auto& [d, scratch] : idle) {
-      mj_deleteData(scratch);
-      mj_deleteData(d);
-    }
     if (m_inv) mj_deleteModel(m_inv);
     if (m) mj_deleteModel(m);
   }
 };
 
 struct PhysicsData::Impl {
-  std::shared_ptr<const PhysicsModel::Impl> owner;  // kept alive: the data go back to its pool
   const PhysicsModel::Impl* model = nullptr;
   mjData* d = nullptr;        // kinematics, inverse dynamics, the replay's state
   mjData* scratch = nullptr;  // the replay's controller
@@ -60,13 +44,6 @@ struct PhysicsData::Impl {
   std::vector<mjtNum> jacp;   // 3 x nv
 
   ~Impl() {
-    if (owner && d && scratch) {
-      std::lock_guard<std::mutex> lock(owner->idle_mutex);
-      if (owner->idle.size() < PhysicsModel::Impl::kMaxIdle) {
-        owner->idle.emplace_back(d, scratch);
-        return;
-      }
-    }
     if (scratch) mj_deleteData(scratch);
     if (d) mj_deleteData(d);
   }
@@ -81,28 +58,34 @@ std::mutex& load_mutex() {
 }
 
 // Compiled models by their MJCF text, the most recent 32. Compiling takes about 20 ms and one
-// at a time (above), and a design study or a population builds the same member's model once
-// per design point or strategy; the same text gives the same model.
+// at a time (above), and a design study compiles the same member's model once per design
+// point; a copy of the compiled model (mj_copyModel) is the same model, bit for bit.
 class ModelCache {
  public:
-  std::shared_ptr<const PhysicsModel::Impl> find(const std::string& xml) {
+  ~ModelCache() {
+    for (auto& e : entries_) mj_deleteModel(e.second);
+  }
+  mjModel* copy_of(const std::string& xml) {
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto it = entries_.begin(); it != entries_.end(); ++it)
-      if ((*it)->xml == xml) {
+      if (it->first == xml) {
         entries_.splice(entries_.begin(), entries_, it);
-        return entries_.front();
+        return mj_copyModel(nullptr, it->second);
       }
     return nullptr;
   }
-  void keep(const std::shared_ptr<const PhysicsModel::Impl>& model) {
+  void keep(const std::string& xml, const mjModel* m) {
     std::lock_guard<std::mutex> lock(mutex_);
-    entries_.push_front(model);
-    if (entries_.size() > 32) entries_.pop_back();
+    entries_.emplace_front(xml, mj_copyModel(nullptr, m));
+    if (entries_.size() > 32) {
+      mj_deleteModel(entries_.back().second);
+      entries_.pop_back();
+    }
   }
 
  private:
   std::mutex mutex_;
-  std::list<std::shared_ptr<const PhysicsModel::Impl>> entries_;
+  std::list<std::pair<std::string, mjModel*>> entries_;
 };
 
 ModelCache& model_cache() {
@@ -111,6 +94,7 @@ ModelCache& model_cache() {
 }
 
 mjModel* load_from_memory(const std::string& xml) {
+  if (mjModel* cached = model_cache().copy_of(xml)) return cached;
   const char* name = "manikin_model.xml";
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -126,6 +110,7 @@ mjModel* load_from_memory(const std::string& xml) {
   }
   mj_deleteVFS(vfs.get());
   if (!m) throw std::invalid_argument(std::string("MuJoCo rejects the model: ") + error);
+  model_cache().keep(xml, m);
   return m;
 }
 
@@ -220,13 +205,10 @@ VecX inverse_into(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, 
 // ---- model and data ---------------------------------------------------------------------
 
 PhysicsModel::PhysicsModel(const Robot& robot, const Scene& scene, const MjcfOptions& options)
-{
-  std::string xml = make_mjcf(robot, scene, options);
-  if ((impl_ = model_cache().find(xml))) return;
-  auto built = std::make_shared<Impl>();
-  Impl& M = *built;
+    : impl_(std::make_unique<Impl>()) {
+  Impl& M = *impl_;
   M.robot = robot;
-  M.xml = std::move(xml);
+  M.xml = make_mjcf(robot, scene, options);
   M.m = load_from_memory(M.xml);
   M.m_inv = mj_copyModel(nullptr, M.m);
   M.m_inv->opt.disableflags |= mjDSBL_CONSTRAINT;
@@ -268,15 +250,11 @@ PhysicsModel::PhysicsModel(const Robot& robot, const Scene& scene, const MjcfOpt
       M.geom_scene[static_cast<size_t>(pid)] = true;
     }
   }
-  model_cache().keep(built);
-  impl_ = std::move(built);
 }
 
 PhysicsModel::~PhysicsModel() = default;
 PhysicsModel::PhysicsModel(PhysicsModel&&) noexcept = default;
 PhysicsModel& PhysicsModel::operator=(PhysicsModel&&) noexcept = default;
-PhysicsModel::PhysicsModel(const PhysicsModel&) = default;
-PhysicsModel& PhysicsModel::operator=(const PhysicsModel&) = default;
 
 const Robot& PhysicsModel::robot() const { return impl_->robot; }
 const std::string& PhysicsModel::mjcf() const { return impl_->xml; }
@@ -290,24 +268,9 @@ std::string PhysicsModel::geom_name(int geom) const {
 }
 
 PhysicsData::PhysicsData(const PhysicsModel& model) : impl_(std::make_unique<Impl>()) {
-  const PhysicsModel::Impl& M = model.impl();
-  impl_->owner = model.shared_impl();
-  impl_->model = &M;
-  {
-    std::lock_guard<std::mutex> lock(M.idle_mutex);
-    if (!M.idle.empty()) {
-      std::tie(impl_->d, impl_->scratch) = M.idle.back();
-      M.idle.pop_back();
-    }
-  }
-  if (impl_->d) {
-    // As mj_makeData leaves them: every state, warning and counter back to the model's.
-    mj_resetData(M.m, impl_->d);
-    mj_resetData(M.m, impl_->scratch);
-  } else {
-    impl_->d = mj_makeData(M.m);
-    impl_->scratch = mj_makeData(M.m);
-  }
+  impl_->model = &model.impl();
+  impl_->d = mj_makeData(model.impl().m);
+  impl_->scratch = mj_makeData(model.impl().m);
   impl_->kin = KinematicData(model.robot().model);
   if (!impl_->d || !impl_->scratch) throw std::runtime_error("MuJoCo: cannot allocate the model's data");
 }

@@ -238,6 +238,7 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
       if (escaped && r.path.size() > 2) {
         const auto t0 = std::chrono::steady_clock::now();
         r.path = shortcut_path(world, r.path);
+        out.shortcut = true;
         finish_result(problem, r);
         r.elapsed_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       }
@@ -260,6 +261,9 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
     }
     joined.stall_count += r.stall_count;
     out.last_waypoint = static_cast<int>(joined.path.size()) - 1;
+    // The task's part of the joined path is r.path itself only when it starts where r.path does.
+    if (out.shortcut && (r.path.empty() || joined.path[static_cast<size_t>(out.first_waypoint)] != r.path.front()))
+      out.shortcut = false;
     joined.iterations += r.iterations;
     joined.elapsed_ms += r.elapsed_ms;
     joined.verify_ms += r.verify_ms;
