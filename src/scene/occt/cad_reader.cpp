@@ -519,5 +519,7 @@ int main(int argc, char** argv) {
     answer = "E";
     put_str(answer, "the CAD reader failed with an unknown exception");
   }
-  return write_all(STDOUT_FILENO, answer) ? 0 : 1;
+  // _exit: no destructors of OCCT's static state, and (under the sanitizers) no leak check of
+  // what OCCT keeps until the end; the answer is written already.
+  ::_exit(write_all(STDOUT_FILENO, answer) ? 0 : 1);
 }
