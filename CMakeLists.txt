@@ -122,11 +122,17 @@ target_include_directories(manikin_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 manikin_layer(manikin_studio studio PUBLIC manikin_io PRIVATE Boost::headers)
 
 # Design studies: members x design points in parallel into an SQLite database (docs/study.md).
-manikin_layer(manikin_studies studies PUBLIC manikin_io PRIVATE SQLite::SQLite3 Pagmo::pagmo)
+manikin_layer(manikin_studies studies PUBLIC manikin_io PRIVATE SQLite::SQLite3)
+# NSGA-II through pagmo, in a library of its own (src/studies/optimise/): pagmo copies its
+# benchmark problems' tables when it is loaded, some 50 ms at every start of a program that
+# links it, so the CLI leaves `study --optimise` to the program manikin-optimise (below).
+add_library(manikin_optimise STATIC ${CMAKE_SOURCE_DIR}/src/studies/optimise/study_optimise.cpp)
+target_compile_options(manikin_optimise PRIVATE ${MANIKIN_WARNINGS})
+target_link_libraries(manikin_optimise PUBLIC manikin_studies PRIVATE Pagmo::pagmo)
 
-# Everything, for the apps, tests, benchmarks and tools.
+# Everything, for the tests, benchmarks, tools and the Python module.
 add_library(manikin INTERFACE)
-target_link_libraries(manikin INTERFACE manikin_studio manikin_studies)
+target_link_libraries(manikin INTERFACE manikin_studio manikin_studies manikin_optimise)
 
 # The studio's page (web/): three.js bundled by esbuild into build/web, which the binary
 # serves. npm ci (make deps) puts the pinned packages of web/package-lock.json in web/node_modules.
@@ -148,23 +154,38 @@ endif()
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/apps/manikin/main.cpp)
   message(FATAL_ERROR "apps/manikin/main.cpp is missing")
 endif()
-# One file per group of subcommands (commands.hpp); main.cpp holds the rest.
+# One file per group of subcommands (commands.hpp); main.cpp holds the rest. Two programs from
+# them: manikin, and manikin-optimise, the same with NSGA-II linked (cmd_study.cpp is built
+# for each; `manikin study --optimise` runs manikin-optimise, so that pagmo is loaded only
+# there).
 file(GLOB MANIKIN_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/manikin/*.cpp)
-add_executable(manikin_cli ${MANIKIN_CLI_SOURCES})
+list(REMOVE_ITEM MANIKIN_CLI_SOURCES ${CMAKE_SOURCE_DIR}/apps/manikin/cmd_study.cpp)
+add_library(manikin_cli_common OBJECT ${MANIKIN_CLI_SOURCES})
+add_executable(manikin_cli ${CMAKE_SOURCE_DIR}/apps/manikin/cmd_study.cpp)
+add_executable(manikin_optimise_cli ${CMAKE_SOURCE_DIR}/apps/manikin/cmd_study.cpp)
 set_target_properties(manikin_cli PROPERTIES OUTPUT_NAME manikin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
-target_compile_options(manikin_cli PRIVATE ${MANIKIN_WARNINGS})
-target_link_libraries(manikin_cli PRIVATE manikin CLI11::CLI11)
-add_dependencies(manikin_cli manikin_cad_reader)
-target_compile_definitions(manikin_cli PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}" MANIKIN_STUDIO_ASSETS="${MANIKIN_WEB_OUT}")
-if(TARGET studio_web)
-  add_dependencies(manikin_cli studio_web)
-endif()
+set_target_properties(manikin_optimise_cli PROPERTIES OUTPUT_NAME manikin-optimise RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(manikin_optimise_cli PRIVATE manikin_optimise)
+target_compile_definitions(manikin_optimise_cli PRIVATE MANIKIN_OPTIMISE=1)
+add_dependencies(manikin_cli manikin_cad_reader manikin_optimise_cli)
 # MPI (Open MPI from Debian): `mpirun -n N manikin study FILE` shares a study across ranks
 # (apps/manikin/study_mpi.cpp). Without it a study runs threaded on one machine.
 find_package(MPI COMPONENTS CXX)
+foreach(t manikin_cli_common manikin_cli manikin_optimise_cli)
+  target_compile_options(${t} PRIVATE ${MANIKIN_WARNINGS})
+  target_link_libraries(${t} PRIVATE manikin_studio manikin_studies CLI11::CLI11)
+  target_compile_definitions(${t} PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}" MANIKIN_STUDIO_ASSETS="${MANIKIN_WEB_OUT}")
+  if(TARGET studio_web)
+    add_dependencies(${t} studio_web)
+  endif()
+  if(MPI_CXX_FOUND)
+    target_link_libraries(${t} PRIVATE MPI::MPI_CXX)
+    target_compile_definitions(${t} PRIVATE MANIKIN_HAVE_MPI=1)
+  endif()
+endforeach()
+target_link_libraries(manikin_cli PRIVATE manikin_cli_common)
+target_link_libraries(manikin_optimise_cli PRIVATE manikin_cli_common)
 if(MPI_CXX_FOUND)
-  target_link_libraries(manikin_cli PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(manikin_cli PRIVATE MANIKIN_HAVE_MPI=1)
   set(MANIKIN_MPIEXEC "${MPIEXEC_EXECUTABLE}")
 else()
   message(WARNING "MPI not found: manikin study runs on one machine only (make deps installs libopenmpi-dev)")

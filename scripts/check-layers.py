@@ -65,7 +65,7 @@ def main() -> int:
             if p.exists():
                 check(p, layer, rank)
         if folder:
-            for p in sorted((root / "src" / folder).glob("*.[ch]pp")):
+            for p in sorted((root / "src" / folder).rglob("*.[ch]pp")):
                 check(p, layer, rank)
     for d in sorted((root / "src").iterdir()):
         if d.is_dir() and d.name not in {f for (_, _, f) in LAYERS.values() if f}:

@@ -479,6 +479,30 @@ TEST(StudyOptimise, TheFrontIsFeasibleNonDominatedAndInTheDatabase) {
 }
 
 // A parameter that moves several numbers: each written as offset + scale x level.
+// `manikin study --optimise` is run by manikin-optimise (the CLI does not link pagmo): the same
+// front as the optimiser called in this process, its files written, its refusals kept.
+TEST(StudyOptimise, TheCliHandsTheRunToManikinOptimiseWithTheSameFront) {
+  const fs::path dir = temp_dir("optimise_cli");
+  const std::string file = (dir / "s.yaml").string();
+  std::ofstream(file) << "name: opt\nscenario: " + kOffice +
+                             "\nparameters:\n  - {name: mouse_x, path: \"target[0]\", range: {from: 44, to: 56, steps: 4}}\n"
+                             "members: [female P5]\n"
+                             "optimise: {objectives: [rula_mean, {maximise: mouse_x}], population: 8, generations: 1, seed: 3}\n";
+  const DesignStudy st = load_design_study(file);
+  OptimiseOptions o;
+  o.threads = 1;
+  const OptimiseResult r = optimise_design_study(st, (dir / "here").string(), o);
+  const std::string out = (dir / "cli").string();
+  ASSERT_EQ(exit_status(spawn({MANIKIN_CLI, "study", file, "--optimise", "--threads", "1", "--out", out})), 0);
+  std::ifstream in(out + "/pareto.csv");
+  const std::string csv((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(csv, pareto_csv(st, r.front));
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+  // Refused before the hand-over, with the CLI's own exit status for bad input.
+  EXPECT_EQ(exit_status(spawn({MANIKIN_CLI, "study", file, "--optimise", "--resume", "--out", out})), 2);
+  fs::remove_all(dir);
+}
+
 TEST(StudyFile, ALinkedParameterWritesEveryValueItMoves) {
   const std::string text = "name: linked\nscenario: " + kOffice +
                            "\nparameters:\n  - name: x\n    range: {from: 40, to: 60, steps: 3}\n    set:\n"

@@ -11,15 +11,22 @@
 #include "study_mpi.hpp"
 
 #include "manikin/result.hpp"
-#include "manikin/study_optimise.hpp"
 #include "manikin/study_report.hpp"
+#ifdef MANIKIN_OPTIMISE
+#include "manikin/study_optimise.hpp"
+#endif
 
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <thread>
+#include <vector>
+
+#include <unistd.h>
 
 using namespace manikin;
 
@@ -86,11 +93,36 @@ void write_outputs(const DesignStudy& study, const std::string& out, const Study
   std::cout << "-> " << out << "/report.html (and study.sqlite, results.csv, results.json)\n";
 }
 
-// --optimise: NSGA-II, the front as CSV and JSON, the report on the front's designs.
-int run_optimise(const DesignStudy& study, const StudyArgs& a) {
+// What --optimise refuses, in both programs (before manikin hands the run over).
+void check_optimise(const DesignStudy& study, const StudyArgs& a) {
   if (!study.optimise.given) throw InputError(study.file, 0, 0, "--optimise: the study has no 'optimise:' section (docs/study-format.md)");
   if (a.resume) throw InputError("--optimise cannot --resume: an optimisation starts again (its designs depend on every earlier one)");
   if (mpi_launched()) throw InputError("--optimise runs on one machine (its members in parallel); run the grid under mpirun");
+}
+
+#ifndef MANIKIN_OPTIMISE
+// manikin itself does not link NSGA-II (pagmo, 50 ms at every start): --optimise runs the
+// program manikin-optimise beside it, with the same command line, in this process's place.
+int run_optimise(const DesignStudy& study, const StudyArgs& a) {
+  check_optimise(study, a);
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string helper = (ec ? std::filesystem::path() : self.parent_path()) / "manikin-optimise";
+  std::vector<std::string> args = command_line();
+  if (args.empty()) args.push_back("manikin");
+  args[0] = helper;
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  ::execv(helper.c_str(), argv.data());
+  throw InputError("--optimise needs the program manikin-optimise beside manikin (" + helper + "): " + std::strerror(errno));
+}
+#else
+// --optimise: NSGA-II, the front as CSV and JSON, the report on the front's designs.
+int run_optimise(const DesignStudy& study, const StudyArgs& a) {
+  check_optimise(study, a);
   const std::string out = a.out.empty() ? (std::filesystem::path("out") / (study.name + "-pareto")).string() : a.out;
   ProgressLine progress(study.name + " NSGA-II:");
   OptimiseOptions o;
@@ -138,6 +170,8 @@ int run_optimise(const DesignStudy& study, const StudyArgs& a) {
   std::cout << "-> " << out << "/report.html (and pareto.csv, pareto.json, study.sqlite)\n";
   return 0;
 }
+
+#endif
 
 int run_study(const StudyArgs& a) {
   const DesignStudy study = load_design_study(a.file);

@@ -621,7 +621,18 @@ int run_studio(const StudioArgs& a) {
   return 0;
 }
 
+namespace {
+std::vector<std::string>& saved_command_line() {
+  static std::vector<std::string> args;
+  return args;
+}
+}  // namespace
+
+void set_command_line(int argc, char** argv) { saved_command_line().assign(argv, argv + argc); }
+const std::vector<std::string>& command_line() { return saved_command_line(); }
+
 int main(int argc, char** argv) {
+  set_command_line(argc, argv);
   CLI::App app{"manikin: plans a robot's or a virtual human's reach in a scene and checks it"};
   app.set_version_flag("--version", std::string("manikin ") + MANIKIN_VERSION);
   app.require_subcommand(1);

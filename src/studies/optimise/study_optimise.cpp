@@ -10,6 +10,7 @@
 
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/problems/unconstrain.hpp>
@@ -48,54 +49,109 @@ struct Shared {
   std::vector<std::vector<std::string>> points;
   size_t calls = 0, units = 0, budget = 0;
 
-  // Every member at a design's levels, committed to the database as design `id`.
-  DesignSummary evaluate_levels(const std::vector<std::string>& levels, const std::string& key, int id) {
-    const Scenario s = design_scenario(*study, levels);
-    const size_t nm = study->members.size();
-    std::vector<std::vector<StudyRow>> rows(nm);
+  // Every member at each of these designs' levels (levels, their text), the designs committed
+  // to the database as `first_id`, `first_id` + 1, ...: all their member x design units in
+  // parallel at once, so that a slow member of one design does not leave the cores idle.
+  std::vector<DesignSummary> evaluate_designs(const std::vector<std::pair<std::vector<std::string>, std::string>>& designs,
+                                              int first_id) {
+    const size_t nm = study->members.size(), nd = designs.size();
+    std::vector<Scenario> scenarios;
+    for (const auto& d : designs) scenarios.push_back(design_scenario(*study, d.first));
+    std::vector<std::vector<std::vector<StudyRow>>> rows(nd, std::vector<std::vector<StudyRow>>(nm));
     parallel_for(
-        nm,
-        [&](size_t m) {
-          StudyUnitResult r = run_study_unit(*study, s, levels, {id, static_cast<int>(m)});
-          db->commit(r, levels);
-          rows[m] = std::move(r.rows);
+        nd * nm,
+        [&](size_t u) {
+          const size_t d = u / nm, m = u % nm;
+          StudyUnitResult r =
+              run_study_unit(*study, scenarios[d], designs[d].first, {first_id + static_cast<int>(d), static_cast<int>(m)});
+          db->commit(r, designs[d].first);
+          rows[d][m] = std::move(r.rows);
         },
         options.threads);
-    std::vector<StudyRow> all;
-    for (auto& r : rows) all.insert(all.end(), r.begin(), r.end());
-    std::vector<std::vector<std::string>> pts(static_cast<size_t>(id) + 1);
-    pts.back() = levels;
-    const std::vector<DesignSummary> sum = summarise_designs(*study, pts, all);
-    DesignSummary d = sum.empty() ? DesignSummary{} : sum.front();
-    d.design = id;
-    d.levels = levels;
-    d.values = key;
-    return d;
+    std::vector<DesignSummary> out;
+    for (size_t d = 0; d < nd; ++d) {
+      std::vector<StudyRow> all;
+      for (auto& r : rows[d]) all.insert(all.end(), r.begin(), r.end());
+      const int id = first_id + static_cast<int>(d);
+      std::vector<std::vector<std::string>> pts(static_cast<size_t>(id) + 1);
+      pts.back() = designs[d].first;
+      const std::vector<DesignSummary> sum = summarise_designs(*study, pts, all);
+      DesignSummary s = sum.empty() ? DesignSummary{} : sum.front();
+      s.design = id;
+      s.levels = designs[d].first;
+      s.values = designs[d].second;
+      out.push_back(std::move(s));
+    }
+    return out;
   }
 
-  // Evaluates (or recalls) the design at x; returns its summary.
+  // The designs of a batch of decision vectors (pagmo's, n values each) not evaluated yet,
+  // evaluated together and numbered in the batch's order: what evaluating them one by one in
+  // that order would give.
+  void evaluate_batch(const std::vector<double>& dvs, size_t n) {
+    std::vector<std::pair<std::vector<std::string>, std::string>> todo;
+    int first_id = 0;
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      for (size_t i = 0; n > 0 && (i + 1) * n <= dvs.size(); ++i) {
+        const std::vector<std::string> levels =
+            design_levels(*study, std::vector<double>(dvs.begin() + static_cast<long>(i * n), dvs.begin() + static_cast<long>((i + 1) * n)));
+        const std::string key = design_values_text(*study, levels);
+        if (index.count(key) || std::any_of(todo.begin(), todo.end(), [&](const auto& t) { return t.second == key; }))
+          continue;
+        todo.emplace_back(levels, key);
+      }
+      first_id = static_cast<int>(points.size());
+    }
+    if (todo.empty()) return;
+    const std::vector<DesignSummary> done = evaluate_designs(todo, first_id);
+    std::lock_guard<std::mutex> lock(mu);
+    for (size_t k = 0; k < done.size(); ++k) {
+      index[todo[k].second] = evaluated.size();
+      evaluated.push_back(done[k]);
+      points.push_back(todo[k].first);
+      units += study->members.size();
+      if (options.progress) {
+        std::ostringstream what;
+        what << todo[k].second << ": " << done[k].members_reaching << "/" << done[k].members << " reach, worst RULA "
+             << done[k].rula_worst;
+        options.progress(evaluated.size(), budget, what.str());
+      }
+    }
+  }
+
+  // The design at x: from the batch evaluated before, or evaluated now.
   DesignSummary design(const std::vector<double>& x) {
-    const std::vector<std::string> levels = design_levels(*study, x);
-    const std::string key = design_values_text(*study, levels);
     {
       std::lock_guard<std::mutex> lock(mu);
       ++calls;
+      const std::string key = design_values_text(*study, design_levels(*study, x));
       if (auto it = index.find(key); it != index.end()) return evaluated[it->second];
     }
-    const int id = static_cast<int>(points.size());  // pagmo evaluates one design at a time
-    const DesignSummary d = evaluate_levels(levels, key, id);
+    evaluate_batch(x, x.size());
     std::lock_guard<std::mutex> lock(mu);
-    index[key] = evaluated.size();
-    evaluated.push_back(d);
-    points.push_back(levels);
-    units += study->members.size();
-    if (options.progress) {
-      std::ostringstream what;
-      what << key << ": " << d.members_reaching << "/" << d.members << " reach, worst RULA " << d.rula_worst;
-      options.progress(evaluated.size(), budget, what.str());
-    }
-    return d;
+    return evaluated[index.at(design_values_text(*study, design_levels(*study, x)))];
   }
+};
+
+// pagmo's user-defined batch evaluator: the decision vectors of a whole population (the first
+// one, then each generation's offspring) evaluated together (Shared::evaluate_batch), then
+// their fitnesses read one by one in pagmo's order.
+struct DesignBatchEvaluator {
+  std::shared_ptr<Shared> shared;
+
+  pagmo::vector_double operator()(const pagmo::problem& p, const pagmo::vector_double& dvs) const {
+    const auto n = p.get_nx();
+    shared->evaluate_batch(dvs, n);
+    pagmo::vector_double out;
+    out.reserve(dvs.size() / n * p.get_nf());
+    for (pagmo::vector_double::size_type i = 0; i + n <= dvs.size(); i += n) {
+      const pagmo::vector_double f = p.fitness(pagmo::vector_double(dvs.begin() + static_cast<long>(i), dvs.begin() + static_cast<long>(i + n)));
+      out.insert(out.end(), f.begin(), f.end());
+    }
+    return out;
+  }
+  std::string get_name() const { return "manikin: a population's designs, every member, in parallel"; }
 };
 
 // pagmo's user-defined problem: minimise every objective (maximised ones negated); the
@@ -247,9 +303,12 @@ OptimiseResult optimise_design_study(const DesignStudy& st, const std::string& o
   pagmo::problem prob{DesignProblem{shared}};
   if (!st.optimise.constraints.empty()) prob = pagmo::problem{pagmo::unconstrain{prob, "death penalty"}};
   // NSGA-II with pagmo's defaults for crossover (0.95, eta 10) and mutation (1/n, eta 50).
-  pagmo::population pop{prob, static_cast<pagmo::population::size_type>(np), st.optimise.seed};
+  const pagmo::bfe batch{DesignBatchEvaluator{shared}};
+  pagmo::population pop{prob, batch, static_cast<pagmo::population::size_type>(np), st.optimise.seed};
   const double mutation = 1.0 / static_cast<double>(st.parameters.size());
-  pagmo::algorithm algo{pagmo::nsga2(static_cast<unsigned>(gens), 0.95, 10.0, mutation, 50.0, st.optimise.seed)};
+  pagmo::nsga2 nsga(static_cast<unsigned>(gens), 0.95, 10.0, mutation, 50.0, st.optimise.seed);
+  nsga.set_bfe(batch);
+  pagmo::algorithm algo{nsga};
   pop = algo.evolve(pop);
 
   OptimiseResult r;
@@ -262,10 +321,14 @@ OptimiseResult optimise_design_study(const DesignStudy& st, const std::string& o
   // The front's designs evaluated once more, as new design numbers after the optimiser's:
   // the report shows these rows, and says where a number came out otherwise (a planner's
   // wall-clock budget can end a search differently).
-  for (size_t i : pareto_set(st, r.evaluated)) {
-    const DesignSummary& found = r.evaluated[i];
+  const std::vector<size_t> front = pareto_set(st, r.evaluated);
+  std::vector<std::pair<std::vector<std::string>, std::string>> again_designs;
+  for (size_t i : front) again_designs.emplace_back(r.evaluated[i].levels, r.evaluated[i].values);
+  const std::vector<DesignSummary> again_all = shared->evaluate_designs(again_designs, static_cast<int>(r.points.size()));
+  for (size_t k = 0; k < front.size(); ++k) {
+    const DesignSummary& found = r.evaluated[front[k]];
     const int id = static_cast<int>(r.points.size());
-    const DesignSummary again = shared->evaluate_levels(found.levels, found.values, id);
+    const DesignSummary& again = again_all[k];
     r.points.push_back(found.levels);
     r.reevaluated.push_back(again);
     r.unit_evaluations += st.members.size();
