@@ -175,13 +175,27 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
 }
 
 namespace {
+// A lower bound on the length of j.dump(), counted no further than `limit` (one character per
+// value, the brackets, commas, quotes and colons): a container whose bound is over the line's
+// room cannot fit on it, and need not be written out to find that (evaluation.json's long
+// sample arrays were written once per enclosing level).
+size_t compact_lower_bound(const nlohmann::json& j, size_t limit) {
+  if (!j.is_array() && !j.is_object()) return 1;
+  size_t n = 2 + (j.empty() ? 0 : j.size() - 1);
+  for (auto it = j.begin(); it != j.end() && n <= limit; ++it) {
+    if (j.is_object()) n += it.key().size() + 3;
+    n += compact_lower_bound(*it, limit - std::min(limit, n));
+  }
+  return n;
+}
+
 void format_value(const nlohmann::json& j, int indent, std::string& out) {
   const bool container = j.is_array() || j.is_object();
   if (!container || j.empty()) {
     out += j.dump();
     return;
   }
-  if (indent > 0) {
+  if (indent > 0 && compact_lower_bound(j, 100) + static_cast<size_t>(indent) <= 100) {
     const std::string compact = j.dump();
     if (compact.size() + static_cast<size_t>(indent) <= 100) {
       out += compact;
