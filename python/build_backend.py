@@ -147,7 +147,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
         for arcname, data in files:
             info_ = zipfile.ZipInfo(arcname, date_time=(2020, 1, 1, 0, 0, 0))
             info_.compress_type = zipfile.ZIP_DEFLATED
-            info_.external_attr = (0o755 if arcname in executables else 0o644) << 16
+            info_.external_attr = (0o100755 if arcname in executables else 0o100644) << 16  # regular file, its mode
             z.writestr(info_, data)
     return wheel_name
 
