@@ -291,7 +291,9 @@ CadFile run_isolated(const std::string& path, const CadFileOptions& options) {
   if (pid == 0) {  // the child: the pipe as its standard output, then the reader
     const struct rlimit no_core {0, 0};
     ::setrlimit(RLIMIT_CORE, &no_core);  // a crash on a damaged file is expected: no core dump
-    if (::dup2(fds[1], STDOUT_FILENO) < 0) ::_exit(126);
+    // (A caller whose standard output was closed may have got the pipe as fd 1 itself: then
+    // it only needs to stay open across the exec.)
+    if (fds[1] == STDOUT_FILENO ? ::fcntl(STDOUT_FILENO, F_SETFD, 0) < 0 : ::dup2(fds[1], STDOUT_FILENO) < 0) ::_exit(126);
     ::execv(reader.c_str(), argv);
     ::_exit(127);
   }
