@@ -89,7 +89,7 @@ struct Shared {
   // evaluated together and numbered in the batch's order: what evaluating them one by one in
   // that order would give.
   void evaluate_batch(const std::vector<double>& dvs, size_t n) {
-    std::vector<std::pair<std::vector<std::string>, std::string>> todo;
+    std::vector<std::pair<std::vector<std::string>, std::string>> pending;
     int first_id = 0;
     {
       std::lock_guard<std::mutex> lock(mu);
@@ -97,23 +97,23 @@ struct Shared {
         const std::vector<std::string> levels =
             design_levels(*study, std::vector<double>(dvs.begin() + static_cast<long>(i * n), dvs.begin() + static_cast<long>((i + 1) * n)));
         const std::string key = design_values_text(*study, levels);
-        if (index.count(key) || std::any_of(todo.begin(), todo.end(), [&](const auto& t) { return t.second == key; }))
+        if (index.count(key) || std::any_of(pending.begin(), pending.end(), [&](const auto& t) { return t.second == key; }))
           continue;
-        todo.emplace_back(levels, key);
+        pending.emplace_back(levels, key);
       }
       first_id = static_cast<int>(points.size());
     }
-    if (todo.empty()) return;
-    const std::vector<DesignSummary> done = evaluate_designs(todo, first_id);
+    if (pending.empty()) return;
+    const std::vector<DesignSummary> done = evaluate_designs(pending, first_id);
     std::lock_guard<std::mutex> lock(mu);
     for (size_t k = 0; k < done.size(); ++k) {
-      index[todo[k].second] = evaluated.size();
+      index[pending[k].second] = evaluated.size();
       evaluated.push_back(done[k]);
-      points.push_back(todo[k].first);
+      points.push_back(pending[k].first);
       units += study->members.size();
       if (options.progress) {
         std::ostringstream what;
-        what << todo[k].second << ": " << done[k].members_reaching << "/" << done[k].members << " reach, worst RULA "
+        what << pending[k].second << ": " << done[k].members_reaching << "/" << done[k].members << " reach, worst RULA "
              << done[k].rula_worst;
         options.progress(evaluated.size(), budget, what.str());
       }
