@@ -122,15 +122,15 @@ struct Shared {
 
   // The design at x: from the batch evaluated before, or evaluated now.
   DesignSummary design(const std::vector<double>& x) {
+    const std::string key = design_values_text(*study, design_levels(*study, x));
     {
       std::lock_guard<std::mutex> lock(mu);
       ++calls;
-      const std::string key = design_values_text(*study, design_levels(*study, x));
       if (auto it = index.find(key); it != index.end()) return evaluated[it->second];
     }
     evaluate_batch(x, x.size());
     std::lock_guard<std::mutex> lock(mu);
-    return evaluated[index.at(design_values_text(*study, design_levels(*study, x)))];
+    return evaluated[index.at(key)];
   }
 };
 
