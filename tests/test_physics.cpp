@@ -545,6 +545,43 @@ TEST(PhysicsReplay, ContactWhenTheMotionPassesThroughAnObstacle) {
   EXPECT_GT(r.max_joint_error, 0.05);  // the post stops the arm
 }
 
+TEST(PhysicsReplay, ComputedTorqueIsTheInverseDynamicsOfTheReplayedState) {
+  // The replay's controller reads the forward step's own kinematics (mj_step1) instead of
+  // computing them again: its torques must be, bit for bit, MuJoCo's constraint-free inverse
+  // dynamics at the state it read, also while the arm presses into a post (contact forces in
+  // the forward step) and carries a mass (the load's inertial force).
+  Robot arm = make_arm3dof(0.4, 0.3, 0.025);
+  Scene scene;
+  scene.obstacles.push_back(make_box("post", Vec3(0.45, 0.0, 0.0), Vec3(0.06, 0.06, 0.6)));
+  const PhysicsModel model(arm, scene);
+  PhysicsData data(model), check(model);
+  VecX a(3), b(3);
+  a << -60 * deg, 0.1, 0.2;
+  b << 60 * deg, 0.4, -0.3;
+  const TimedTrajectory tr = time_path({a, b}, 1.5);
+  ReplayOptions opt;
+  opt.load.mass = 1.5;
+  const ReplayResult r = replay(model, data, tr, opt);
+  ASSERT_TRUE(r.in_contact());
+  ASSERT_EQ(r.q.size(), r.torque.size());
+  ASSERT_EQ(r.qd.size(), r.torque.size());
+  const double w = 2.0 * pi * opt.frequency;
+  const double kp = w * w, kd = 2.0 * opt.damping_ratio * w;
+  int compared = 0, pressing = 0;
+  for (size_t k = 0; k < r.time.size(); k += 7) {
+    VecX q_ref, qd_ref, qdd_ref;
+    tr.evaluate(std::min(r.time[k], tr.duration), q_ref, qd_ref, qdd_ref);
+    const VecX e = q_ref - r.q[k], ed = qd_ref - r.qd[k];
+    const VecX acc = qdd_ref + kp * e + kd * ed;
+    const VecX expected = inverse_dynamics(model, check, r.q[k], r.qd[k], acc, opt.load);
+    for (int j = 0; j < 3; ++j) ASSERT_EQ(r.torque[k][j], expected[j]) << "step " << k << ", joint " << j;
+    ++compared;
+    pressing += e.cwiseAbs().maxCoeff() > 0.05;
+  }
+  EXPECT_GT(compared, 150);
+  EXPECT_GT(pressing, 10);  // steps where the post holds the arm back
+}
+
 TEST(PhysicsReplay, HoldAfterTheEnd) {
   const Robot arm = make_arm3dof(0.4, 0.3, 0.025);
   const PhysicsModel model(arm);

@@ -252,8 +252,8 @@ struct ReplayResult {
   bool in_contact() const { return !contacts.empty(); }
   // MuJoCo's warnings (e.g. "bad qacc: simulation reset") by name, empty when none.
   std::vector<std::string> warnings;
-  std::vector<double> time;        // with `record`: every step
-  std::vector<VecX> q, torque;
+  std::vector<double> time;        // with `record`: every step, the state (q, qd) the
+  std::vector<VecX> q, qd, torque; // controller read and the torques it applied
 };
 
 ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTrajectory& trajectory,

@@ -42,6 +42,7 @@ struct PhysicsData::Impl {
   mjData* scratch = nullptr;  // the replay's controller
   KinematicData kin;          // our forward kinematics (the replay's reference hand)
   std::vector<mjtNum> jacp;   // 3 x nv
+  std::vector<mjtNum> rne;    // nv: the replay controller's Newton-Euler forces
 
   ~Impl() {
     if (scratch) mj_deleteData(scratch);
@@ -200,6 +201,37 @@ VecX inverse_into(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, 
   return tau;
 }
 
+// The inverse dynamics at d's current state, after mj_step1 on d (model m): the same numbers,
+// bit for bit, as inverse_into on a copy of that state with the constraint-free model, without
+// computing the kinematics, the mass matrix and the bias forces again. mj_inverse (MuJoCo 2.2)
+// sums the recursive Newton-Euler forces at the acceleration, the armature's, less the passive
+// forces and the constraint forces, which the constraint-free model does not have; the
+// position and velocity stages it would run first do not depend on the constraints. d's qacc is
+// the acceleration asked for until mj_step2, which does not read it (the solver starts from
+// qacc_warmstart).
+VecX inverse_at_current(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, const VecX& qdd,
+                        const HandLoad& load, Vec3* force_out) {
+  const int nv = M.m->nv;
+  const int n = static_cast<int>(M.dof_qvel.size());
+  mju_zero(d->qacc, nv);
+  for (int k = 0; k < n; ++k) d->qacc[M.dof_qvel[static_cast<size_t>(k)]] = qdd[k];
+  D.rne.resize(static_cast<size_t>(nv));
+  mj_rne(M.m, d, 1, D.rne.data());
+  VecX tau(n);
+  for (int k = 0; k < n; ++k) {
+    const int c = M.dof_qvel[static_cast<size_t>(k)];
+    tau[k] = D.rne[static_cast<size_t>(c)] + (M.m->dof_armature[c] * d->qacc[c] - d->qfrc_passive[c]);
+  }
+  Vec3 F = Vec3::Zero();
+  if (has_load(load)) {
+    const int f = load_frame(M, load);
+    F = load_force(M, d, f, load);
+    subtract_load(M, D, d, f, load_point(M, d, f, load.point), F, tau);
+  }
+  if (force_out) *force_out = F;
+  return tau;
+}
+
 }  // namespace
 
 // ---- model and data ---------------------------------------------------------------------
@@ -329,7 +361,13 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
   const PhysicsModel::Impl& M = model.impl();
   PhysicsData::Impl& D = data.impl();
   mjData* d = D.d;
-  if (!D.scratch) {
+  // The computed torque splits mj_step in two (mj_step1, the controller, mj_step2), which is
+  // mj_step for MuJoCo's Euler and implicit integrators; RK4 has no split, so there (and for
+  // the feed-forward control, which linearises at the reference) the controller computes its
+  // own kinematics on scratch data.
+  const bool split =
+      options.control == ReplayOptions::Control::computed_torque && M.m->opt.integrator != mjINT_RK4;
+  if (!split && !D.scratch) {
     D.scratch = mj_makeData(M.m);
     if (!D.scratch) throw std::runtime_error("MuJoCo: cannot allocate the replay's data");
   }
@@ -378,9 +416,14 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     ++r.steps;
     if (step == steps) break;
 
-    // the controller, at the current state (scratch data, constraint-free model)
+    // the controller, at the current state
     Vec3 F = Vec3::Zero();
-    if (options.control == ReplayOptions::Control::computed_torque) {
+    if (split) {
+      // mj_step's position and velocity stages, which the computed torque reads: it is the
+      // inverse dynamics at this very state
+      mj_step1(M.m, d);
+      tau = inverse_at_current(M, D, d, qdd_ref + kp * e + kd * ed, options.load, &F);
+    } else if (options.control == ReplayOptions::Control::computed_torque) {
       const VecX a = qdd_ref + kp * e + kd * ed;
       tau = inverse_into(M, D, s, q, qd, a, options.load, &F);
     } else {
@@ -412,8 +455,9 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     if (loaded) {
       // xfrc_applied acts at the body's centre of mass: the force, and its moment about it
       const int b = M.frame_body[static_cast<size_t>(hand)];
-      const Vec3 p = load_point(M, s, hand, options.load.point);
-      const Vec3 arm = p - Eigen::Map<const Vec3>(s->xipos + 3 * b);
+      const mjData* at = split ? d : s;  // the kinematics at the current posture
+      const Vec3 p = load_point(M, at, hand, options.load.point);
+      const Vec3 arm = p - Eigen::Map<const Vec3>(at->xipos + 3 * b);
       const Vec3 moment = arm.cross(F);
       for (int i = 0; i < 3; ++i) {
         d->xfrc_applied[6 * b + i] = F[i];
@@ -423,9 +467,11 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     if (options.record) {
       r.time.push_back(t);
       r.q.push_back(q);
+      r.qd.push_back(qd);
       r.torque.push_back(tau);
     }
-    mj_step(M.m, d);
+    if (split) mj_step2(M.m, d);
+    else mj_step(M.m, d);
     // contacts found at this step's posture
     for (int c = 0; c < d->ncon; ++c) {
       const mjContact& con = d->contact[c];
