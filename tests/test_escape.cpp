@@ -342,6 +342,34 @@ TEST(EscapeAdvisor, AdviceIsAFreeGuideFromTheTrappedPosture) {
   ASSERT_EQ(b.kind, Intervention::Kind::follow_postures) << b.note;
 }
 
+TEST(EscapeAdvisor, StopsAtOnceWhenTheTargetIsOutOfReach) {
+  // A target beyond the arm's reach even with nothing in the way: no attempt can ever reach it,
+  // so the escape says so after its first look for goal postures instead of spending its
+  // budget on closer postures and new seeds; the free-space reach is the verdict's.
+  const CollisionModel world(scara(), pocket_scene());
+  PlanProblem p = pocket_problem(world);
+  p.goal.target = Vec3(2.5, 0.4, 0.0);
+  const FreeReach reach = free_space_reach(p, p.start, {0, 1, 2}, VecX());
+  ASSERT_FALSE(reach.reachable());
+  EXPECT_GT(reach.distance, 1.0);
+  SooOptions soo;
+  soo.step = 0.1;
+  EscapeOptions eo;
+  eo.time_limit = 30.0;  // more than enough for every attempt the escape could make
+  EscapeAdvisor advisor(eo);
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult r = plan_soo(p, soo, &advisor);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_NE(r.status, PlanStatus::reached);
+  ASSERT_FALSE(r.stalls.empty());
+  const StallRecord& last = r.stalls.back();
+  EXPECT_EQ(last.source, "rrtconnect-escape");
+  EXPECT_FALSE(last.applied);
+  EXPECT_NE(last.effect.find("out of reach"), std::string::npos) << last.effect;
+  EXPECT_EQ(last.effect.find("attempts)"), std::string::npos) << last.effect;  // one attempt only
+  std::printf("[ escape     ] out of reach: %s in %.2f ms; %s\n", to_string(r.status).c_str(), ms, last.effect.c_str());
+}
+
 TEST(EscapeAdvisor, NoHelpWhenTheTargetCannotBeReached) {
   Scene s = pocket_scene();
   s.obstacles.push_back(make_sphere("shell", Vec3(0.45, -0.05, 0.0), 0.04));  // target inside

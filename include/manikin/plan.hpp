@@ -308,6 +308,21 @@ PlanResult plan_rrtconnect(const PlanProblem& problem, const RrtOptions& options
 std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
                                        int max_attempts = 400, const std::vector<int>& active_dofs = {});
 
+// How close the end effector can get to the goal's target with the joints `dofs`, nothing in
+// the way: damped least-squares IK (within the joint limits' seed ranges) from `from`, from
+// `comfortable` (when it has one value per joint) and from 24 seeds spread uniformly over the
+// joint ranges with a fixed random seed, so that the answer is the same every run. `distance`
+// is the closest any solution gets; `at_target` the solutions within the joint limits that meet
+// the goal. The verdict's "out of reach" and the escape's test of whether more attempts can
+// ever help are this one answer.
+struct FreeReach {
+  double distance = 0.0;        // m
+  std::vector<VecX> at_target;  // in seed order
+  bool reachable() const { return !at_target.empty(); }
+};
+FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const std::vector<int>& dofs,
+                           const VecX& comfortable);
+
 // A posture that meets the goal's target, moved toward comfort without leaving it: up to
 // `max_steps` steps down the gradient of the discomfort (problem.comfort) projected into the
 // null space of `frame`'s Jacobian (damped), each followed by IK to remove the drift, kept only

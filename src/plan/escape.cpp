@@ -400,6 +400,12 @@ std::string format_ms(double ms) {
   return buf;
 }
 
+std::string format_cm(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f cm", 100.0 * m);
+  return buf;
+}
+
 double distance_to_target(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
   const KinematicModel& model = problem.world->kinematics();
   forward_kinematics(model, kin, q);
@@ -459,6 +465,48 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
 
 
 // ---- goal postures -----------------------------------------------------------------------
+
+FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const std::vector<int>& dofs,
+                           const VecX& comfortable) {
+  constexpr int kFreeSeeds = 24;
+  constexpr unsigned kSeed = 20261217u;
+  const KinematicModel& model = problem.world->kinematics();
+  const int n = model.num_dof();
+  const int frame = goal_frame(model, problem.goal.frame);
+  // The joint ranges to seed IK from (an unlimited joint: one turn).
+  VecX lo(n), hi(n);
+  for (int d = 0; d < n; ++d) {
+    const MdhJoint& j = model.joint(model.frame_of_dof(d));
+    lo[d] = std::isfinite(j.lower) ? j.lower : -pi;
+    hi[d] = std::isfinite(j.upper) ? j.upper : pi;
+  }
+  IkOptions ik;
+  ik.tolerance = std::max(1e-7, 0.25 * problem.goal.tolerance);
+  ik.max_iterations = 300;
+  const Mat3* rotation = nullptr;
+  if (problem.goal.orientation == OrientationKind::rotation) {
+    ik.orientation = true;
+    ik.orientation_weight = problem.goal.orientation_weight;
+    rotation = &problem.goal.rotation;
+  }
+  KinematicData kin(model);
+  std::mt19937 rng(kSeed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  FreeReach out;
+  out.distance = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < kFreeSeeds + 2; ++a) {
+    VecX seed = from;
+    if (a == 1 && comfortable.size() == n)
+      for (int d : dofs) seed[d] = std::clamp(comfortable[d], lo[d], hi[d]);
+    if (a >= 2)
+      for (int d : dofs) seed[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
+    const IkResult r = solve_ik(model, kin, frame, problem.goal.target, seed, ik, rotation, &dofs);
+    const Frame f = end_effector_frame(problem, kin, r.q);
+    out.distance = std::min(out.distance, (f.p - problem.goal.target).norm());
+    if (model.within_limits(r.q) && goal_error(problem, f).reached) out.at_target.push_back(r.q);
+  }
+  return out;
+}
 
 std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, unsigned seed,
                                        int max_attempts, const std::vector<int>& active_dofs) {
@@ -772,9 +820,19 @@ Intervention EscapeAdvisor::advise(const StallContext& stall) {
                             std::vector<VecX>(stall.path->rbegin() + 1, stall.path->rend()), options_.range_from_start, true))
         return *iv;
     } else {
-      if (auto iv = try_rrt(stall.posture, sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs),
-                            "IK postures at the target", {}, options_.range, true))
-        return *iv;
+      const std::vector<VecX> goals = sample_goal_postures(from_trap, options_.goal_samples, seed, 400, soo.active_dofs);
+      if (auto iv = try_rrt(stall.posture, goals, "IK postures at the target", {}, options_.range, true)) return *iv;
+      // No goal posture free of the scene: when none exists even with nothing in the way, no
+      // attempt can ever reach (a closer posture counts only if SOO reaches from it), so the
+      // escape stops here instead of spending its budget on closer postures and new seeds.
+      if (goals.empty()) {
+        const FreeReach reach = free_space_reach(problem, stall.posture, dofs, problem.comfort.neutral);
+        if (!reach.reachable()) {
+          tried = failures + "; the target is out of reach with these joints even with nothing in the way (" +
+                  format_cm(reach.distance) + " at best)";
+          break;
+        }
+      }
       if (attempt_left() >= 0.25 * attempt_s)
         if (auto iv = try_rrt(stall.posture, closer_goals(ms_since(t0) / 1000.0 + 0.5 * attempt_left(), seed),
                               "closer postures from which SOO reaches", {}, options_.range, false))

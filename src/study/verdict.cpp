@@ -4,9 +4,10 @@
 //  1. does the start posture collide (start_verdict)?
 //  2. is the reach target inside an obstacle (obstacle_contains)?
 //  3. can the end effector get there at all with the task's joints, nothing in the way?
-//     Damped least-squares IK (solve_ik) from the task's start, the comfortable posture and
-//     kFreeSeeds seeds spread over the joint ranges (fixed seed: the same verdict every run);
-//     the closest it gets is the reach. Beyond the tolerance: out of reach, by how much.
+//     free_space_reach (plan.hpp): damped least-squares IK from the task's start, the
+//     comfortable posture and 24 seeds spread over the joint ranges (fixed seed: the same
+//     verdict every run); the closest it gets is the reach. Beyond the tolerance: out of
+//     reach, by how much.
 //  4. is any posture at the target free of the scene? The free-space solutions of 3 that meet
 //     the goal, then sample_goal_postures (the escape's own sampler). None: blocked, by the
 //     obstacles those postures meet (counted over the postures).
@@ -25,7 +26,6 @@ namespace manikin {
 
 namespace {
 
-constexpr int kFreeSeeds = 24;
 constexpr unsigned kSeed = 20261217u;
 
 std::string cm(double m) {
@@ -58,18 +58,6 @@ std::vector<std::string> by_count(const std::map<std::string, int>& counts) {
   std::vector<std::string> out;
   for (const auto& [n, name] : v) out.push_back(name);
   return out;
-}
-
-// The joint ranges to seed IK from (an unlimited joint: one turn).
-void seed_ranges(const KinematicModel& model, VecX& lo, VecX& hi) {
-  const int n = model.num_dof();
-  lo.resize(n);
-  hi.resize(n);
-  for (int d = 0; d < n; ++d) {
-    const MdhJoint& j = model.joint(model.frame_of_dof(d));
-    lo[d] = std::isfinite(j.lower) ? j.lower : -pi;
-    hi[d] = std::isfinite(j.upper) ? j.upper : pi;
-  }
 }
 
 std::vector<int> task_dofs(const Task& t, int n) {
@@ -164,36 +152,10 @@ Verdict diagnose_task(const Scenario& s, const CollisionModel& world, size_t tas
   }
 
   // 3. The reach in free space with the task's joints.
-  const int frame = goal_frame(model, t.goal.frame);
   const std::vector<int> dofs = task_dofs(t, n);
-  VecX lo, hi;
-  seed_ranges(model, lo, hi);
-  IkOptions ik;
-  ik.tolerance = std::max(1e-7, 0.25 * tol);
-  ik.max_iterations = 300;
-  const Mat3* rotation = nullptr;
-  if (t.goal.orientation == OrientationKind::rotation) {
-    ik.orientation = true;
-    ik.orientation_weight = t.goal.orientation_weight;
-    rotation = &t.goal.rotation;
-  }
-  KinematicData kin(model);
-  std::mt19937 rng(kSeed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<VecX> at_target;  // free-space postures that meet the goal
-  double best = std::numeric_limits<double>::infinity();
-  const ComfortModel comfort = scenario_comfort(s);
-  for (int a = 0; a < kFreeSeeds + 2; ++a) {
-    VecX seed = from;
-    if (a == 1 && comfort.neutral.size() == n)
-      for (int d : dofs) seed[d] = std::clamp(comfort.neutral[d], lo[d], hi[d]);
-    if (a >= 2)
-      for (int d : dofs) seed[d] = lo[d] + unit(rng) * (hi[d] - lo[d]);
-    const IkResult r = solve_ik(model, kin, frame, t.goal.target, seed, ik, rotation, &dofs);
-    const Frame f = end_effector_frame(problem, kin, r.q);
-    best = std::min(best, (f.p - t.goal.target).norm());
-    if (model.within_limits(r.q) && goal_error(problem, f).reached) at_target.push_back(r.q);
-  }
+  const FreeReach reach = free_space_reach(problem, from, dofs, scenario_comfort(s).neutral);
+  const double best = reach.distance;
+  const std::vector<VecX>& at_target = reach.at_target;  // free-space postures that meet the goal
   v.free_distance = best;
   if (at_target.empty()) {
     v.kind = VerdictKind::out_of_reach;
