@@ -582,6 +582,66 @@ TEST(PhysicsReplay, ComputedTorqueIsTheInverseDynamicsOfTheReplayedState) {
   EXPECT_GT(pressing, 10);  // steps where the post holds the arm back
 }
 
+TEST(PhysicsReplay, PiecesFarFromTheMotionLeftOutTheSameReplay) {
+  // A wall of triangles the arm presses into, and a field of triangles far behind it: with
+  // only the pieces near the arm's swept links (MjcfOptions::pieces_near) the replay is the
+  // same bit for bit (contacts, errors, torques), and the replayed links stayed inside the
+  // planned boxes.
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  const auto quad = [&](const Vec3& o, const Vec3& u, const Vec3& w) {
+    const int k = static_cast<int>(v.size());
+    v.insert(v.end(), {o, o + u, o + u + w, o + w});
+    t.push_back({k, k + 1, k + 2});
+    t.push_back({k, k + 2, k + 3});
+  };
+  quad(Vec3(0.45, -0.3, -0.3), Vec3(0, 0.6, 0), Vec3(0, 0, 0.6));  // the wall at x = 0.45
+  for (int i = 0; i < 20; ++i)                                       // far away, behind the base
+    quad(Vec3(-2.0 - 0.1 * i, -0.5, -0.5), Vec3(0, 0.05, 0), Vec3(0, 0, 0.05));
+  Scene scene;
+  scene.obstacles.push_back(make_mesh("panels", v, t));
+  const Robot arm = make_arm3dof(0.4, 0.3, 0.025);
+  VecX a(3), b(3);
+  a << -60 * deg, 0.1, 0.2;
+  b << 60 * deg, 0.4, -0.3;
+  const TimedTrajectory tr = time_path({a, b}, 1.5);
+  const std::vector<Eigen::AlignedBox3d> near = swept_link_bounds(arm, tr.q, 0.1);  // the planned samples
+  ASSERT_EQ(near.size(), arm.links.size());
+  MjcfOptions culled;
+  culled.pieces_near = near;
+  const std::string all_xml = make_mjcf(arm, scene), near_xml = make_mjcf(arm, scene, culled);
+  const auto pieces = [](const std::string& xml) {
+    size_t n = 0;
+    for (size_t at = xml.find("name=\"panels/"); at != std::string::npos; at = xml.find("name=\"panels/", at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(pieces(all_xml), 2 * 42u);  // each piece: its geom and its mesh asset
+  EXPECT_LT(pieces(near_xml), pieces(all_xml));
+  EXPECT_GE(pieces(near_xml), 2 * 2u);  // the wall stays
+  const PhysicsModel full(arm, scene), part(arm, scene, culled);
+  PhysicsData df(full), dp(part);
+  ReplayOptions opt;
+  const ReplayResult rf = replay(full, df, tr, opt), rp = replay(part, dp, tr, opt);
+  ASSERT_TRUE(rf.in_contact());
+  EXPECT_EQ(rf.contacts.front().other_geom, "panels");
+  ASSERT_EQ(rp.contacts.size(), rf.contacts.size());
+  for (size_t i = 0; i < rf.contacts.size(); ++i) {
+    EXPECT_EQ(rp.contacts[i].robot_geom, rf.contacts[i].robot_geom);
+    EXPECT_EQ(rp.contacts[i].first_time, rf.contacts[i].first_time);
+    EXPECT_EQ(rp.contacts[i].max_penetration, rf.contacts[i].max_penetration);
+  }
+  EXPECT_EQ(rp.max_joint_error, rf.max_joint_error);
+  EXPECT_EQ(rp.rms_hand_error, rf.rms_hand_error);
+  ASSERT_EQ(rp.torque.size(), rf.torque.size());
+  for (size_t k = 0; k < rf.torque.size(); ++k) ASSERT_EQ(rp.torque[k], rf.torque[k]) << "step " << k;
+  // The links' swept boxes: inside the planned ones grown by the wall's push-back at most.
+  ASSERT_EQ(rf.link_bounds.size(), arm.links.size());
+  for (size_t i = 0; i < near.size(); ++i) {
+    EXPECT_FALSE(rf.link_bounds[i].isEmpty());
+    EXPECT_TRUE(near[i].contains(rf.link_bounds[i])) << arm.links[i].name;
+  }
+}
+
 TEST(PhysicsReplay, HoldAfterTheEnd) {
   const Robot arm = make_arm3dof(0.4, 0.3, 0.025);
   const PhysicsModel model(arm);

@@ -72,6 +72,12 @@ struct MjcfOptions {
   int max_triangle_pieces = 1000;
   bool mesh_files = false;
   double mesh_thickness = 1e-3;    // m
+  // Triangle pieces near a motion only: a piece whose prism's bounding box meets none of these
+  // boxes (world frame) is left out; the pieces kept keep their names and their order. Empty:
+  // every piece. The evaluation's replay writes only the pieces near the robot's swept links
+  // (MuJoCo 2.2 tests every geom of the world body against every robot body at every step)
+  // and checks that the replayed motion stayed near them (ReplayResult::link_bounds).
+  std::vector<Eigen::AlignedBox3d> pieces_near;
 };
 
 // The model as MJCF text (MuJoCo 2.2). The robot's mass properties are Robot::inertia (or, when
@@ -252,11 +258,21 @@ struct ReplayResult {
   bool in_contact() const { return !contacts.empty(); }
   // MuJoCo's warnings (e.g. "bad qacc: simulation reset") by name, empty when none.
   std::vector<std::string> warnings;
+  // The box each link's shape (Robot::links, in order) swept over the replayed motion: the
+  // states the controller read, by our forward kinematics.
+  std::vector<Eigen::AlignedBox3d> link_bounds;
   std::vector<double> time;        // with `record`: every step, the state (q, qd) the
   std::vector<VecX> q, qd, torque; // controller read and the torques it applied
 };
 
 ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTrajectory& trajectory,
                     const ReplayOptions& options = {});
+
+// The world-frame bounding box of each of the robot's link shapes (Robot::links, in order)
+// over the postures, grown by `margin` (m) on every side.
+std::vector<Eigen::AlignedBox3d> swept_link_bounds(const Robot& robot, const std::vector<VecX>& postures,
+                                                   double margin = 0.0);
+// Grows `boxes` (one per link, as swept_link_bounds) by the link shapes at the frames of `kin`.
+void grow_link_bounds(const Robot& robot, const KinematicData& kin, std::vector<Eigen::AlignedBox3d>& boxes);
 
 }  // namespace manikin

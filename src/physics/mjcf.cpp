@@ -78,6 +78,13 @@ MjcfNames mjcf_names(const Robot& robot, const Scene& scene, const MjcfOptions& 
     std::vector<std::array<int, 3>> f;
     for (int k = 0; k < static_cast<int>(o.triangles.size()); ++k) {
       if (!triangle_prism(o, k, options.mesh_thickness, v, f)) continue;
+      if (!options.pieces_near.empty()) {
+        Eigen::AlignedBox3d bounds;
+        for (const Vec3& p : v) bounds.extend(o.pose * p);
+        bool near = false;
+        for (const Eigen::AlignedBox3d& b : options.pieces_near) near = near || b.intersects(bounds);
+        if (!near) continue;
+      }
       const std::string piece = n.obstacle_geoms.back() + "/" + std::to_string(k);
       n.obstacle_pieces.back().push_back({k, unique_name(piece, geoms), unique_name(piece, meshes)});
     }

@@ -390,6 +390,7 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
   mj_forward(M.m, d);
 
   ReplayResult r;
+  r.link_bounds.assign(M.robot.links.size(), Eigen::AlignedBox3d());
   const double total = trajectory.duration + options.hold;
   const int steps = std::max(1, static_cast<int>(std::llround(total / h)));
   std::map<std::pair<std::string, std::string>, ReplayContact> contacts;  // by (part, obstacle)
@@ -410,6 +411,7 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     forward_kinematics(km, D.kin, q_ref);
     const Vec3 hand_ref = D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point);
     forward_kinematics(km, D.kin, q);
+    grow_link_bounds(M.robot, D.kin, r.link_bounds);
     const double he = (D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point) - hand_ref).norm();
     r.max_hand_error = std::max(r.max_hand_error, he);
     sum_h2 += he * he;
@@ -505,6 +507,51 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
   for (int i = 0; i < mjNWARNING; ++i)
     if (d->warning[i].number > 0) r.warnings.push_back(warning_name(i));
   return r;
+}
+
+void grow_link_bounds(const Robot& robot, const KinematicData& kin, std::vector<Eigen::AlignedBox3d>& boxes) {
+  if (boxes.size() != robot.links.size()) throw std::invalid_argument("link bounds: one box per link");
+  for (size_t i = 0; i < robot.links.size(); ++i) {
+    const LinkShape& l = robot.links[i];
+    const Frame& f = l.frame >= 0 ? kin.frames[static_cast<size_t>(l.frame)] : robot.model.base_frame();
+    Eigen::AlignedBox3d& box = boxes[i];
+    switch (l.kind) {
+      case LinkShape::Kind::capsule:
+        for (const Vec3& end : {f.apply(l.a), f.apply(l.b)}) {
+          box.extend(end - Vec3::Constant(l.radius));
+          box.extend(end + Vec3::Constant(l.radius));
+        }
+        break;
+      case LinkShape::Kind::sphere: {
+        const Vec3 c = f.apply(l.a);
+        box.extend(c - Vec3::Constant(l.radius));
+        box.extend(c + Vec3::Constant(l.radius));
+        break;
+      }
+      case LinkShape::Kind::box:
+        for (int corner = 0; corner < 8; ++corner) {
+          const Vec3 sign((corner & 1) ? 0.5 : -0.5, (corner & 2) ? 0.5 : -0.5, (corner & 4) ? 0.5 : -0.5);
+          box.extend(f.apply(l.a + sign.cwiseProduct(l.size)));
+        }
+        break;
+    }
+  }
+}
+
+std::vector<Eigen::AlignedBox3d> swept_link_bounds(const Robot& robot, const std::vector<VecX>& postures,
+                                                   double margin) {
+  std::vector<Eigen::AlignedBox3d> boxes(robot.links.size());
+  KinematicData kin(robot.model);
+  for (const VecX& q : postures) {
+    forward_kinematics(robot.model, kin, q);
+    grow_link_bounds(robot, kin, boxes);
+  }
+  for (Eigen::AlignedBox3d& b : boxes)
+    if (!b.isEmpty()) {
+      b.min() -= Vec3::Constant(margin);
+      b.max() += Vec3::Constant(margin);
+    }
+  return boxes;
 }
 
 }  // namespace manikin
