@@ -268,6 +268,9 @@ struct ReplayResult {
 ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTrajectory& trajectory,
                     const ReplayOptions& options = {});
 
+// Whether the MJCF writes this obstacle as triangle pieces (MjcfOptions::mesh_collision).
+bool written_as_triangles(const Obstacle& o, const MjcfOptions& options = {});
+
 // The world-frame bounding box of each of the robot's link shapes (Robot::links, in order)
 // over the postures, grown by `margin` (m) on every side.
 std::vector<Eigen::AlignedBox3d> swept_link_bounds(const Robot& robot, const std::vector<VecX>& postures,

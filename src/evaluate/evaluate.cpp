@@ -237,6 +237,8 @@ ReplayResult replay_motions(const Scenario& s, const PhysicsModel& phys, Physics
     if (next < static_cast<int>(s.tasks.size()) && s.tasks[static_cast<size_t>(next)].kind == Task::Kind::hold)
       ro.hold = std::min(2.0, s.tasks[static_cast<size_t>(next)].duration);
     const ReplayResult rr = replay(phys, pdata, motions[m].trajectory, ro);
+    if (summary.link_bounds.size() != rr.link_bounds.size()) summary.link_bounds.resize(rr.link_bounds.size());
+    for (size_t i = 0; i < rr.link_bounds.size(); ++i) summary.link_bounds[i].extend(rr.link_bounds[i]);
     summary.steps += rr.steps;
     summary.max_joint_error = std::max(summary.max_joint_error, rr.max_joint_error);
     summary.rms_joint_error = std::max(summary.rms_joint_error, rr.rms_joint_error);
@@ -246,6 +248,34 @@ ReplayResult replay_motions(const Scenario& s, const PhysicsModel& phys, Physics
     for (const std::string& w : rr.warnings) summary.warnings.push_back(w);
   }
   return summary;
+}
+
+// The replay's model leaves out the triangle pieces of scene meshes (MjcfOptions::pieces_near)
+// farther than this from the box each link sweeps along the planned timeline; the replayed
+// motion must then stay within kReplayStay of those boxes, or it is replayed again with every
+// piece. MuJoCo (margin 0) makes a contact only where geoms touch, so a piece left out, at
+// least kReplayReach - kReplayStay from anywhere a link went, could not have touched it: the
+// replay is the same, bit for bit, as with the whole scene (the pieces kept are in their
+// order, and MuJoCo tests the world body's geoms in order).
+constexpr double kReplayReach = 0.10;  // m
+constexpr double kReplayStay = 0.05;   // m
+
+bool has_triangle_pieces(const Scene& scene) {
+  for (const Obstacle& o : scene.obstacles)
+    if (written_as_triangles(o)) return true;
+  return false;
+}
+
+bool stayed_within(const std::vector<Eigen::AlignedBox3d>& replayed, const std::vector<Eigen::AlignedBox3d>& planned,
+                   double margin) {
+  if (replayed.size() != planned.size()) return false;
+  for (size_t i = 0; i < replayed.size(); ++i) {
+    if (replayed[i].isEmpty()) continue;
+    if (planned[i].isEmpty()) return false;
+    const Eigen::AlignedBox3d allowed(planned[i].min() - Vec3::Constant(margin), planned[i].max() + Vec3::Constant(margin));
+    if (!allowed.contains(replayed[i])) return false;
+  }
+  return true;
 }
 
 // The load (N m) a joint action carries at each sample: the part of its DOF's torque in the
@@ -566,12 +596,24 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
         stage("timeline");
         // Without the replay only the inverse dynamics needs MuJoCo, and the obstacles do not
         // enter it: the robot alone, whose compiled model a study's design points share.
-        phys = std::make_unique<PhysicsModel>(s.robot, s.evaluation.replay ? s.scene : Scene{});
+        // With the replay, the scene near the planned motion (kReplayReach above).
+        const bool near_only = s.evaluation.replay && has_triangle_pieces(s.scene);
+        MjcfOptions mo;
+        if (near_only) mo.pieces_near = swept_link_bounds(s.robot, r.timeline.q, kReplayReach);
+        phys = std::make_unique<PhysicsModel>(s.robot, s.evaluation.replay ? s.scene : Scene{}, mo);
         pdata = std::make_unique<PhysicsData>(*phys);
         stage("physics_model");
         r.torque = joint_torques(*phys, *pdata, r.timeline);
         stage("torques");
-        if (s.evaluation.replay) r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+        if (s.evaluation.replay) {
+          r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+          if (near_only && !stayed_within(r.replay_summary.link_bounds, mo.pieces_near, kReplayStay - kReplayReach)) {
+            // The replay strayed from the plan (a contact pushed it away): again, with every piece.
+            phys = std::make_unique<PhysicsModel>(s.robot, s.scene);
+            pdata = std::make_unique<PhysicsData>(*phys);
+            r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+          }
+        }
         stage("replay");
         if (s.manikin) {
           fatigue_channels(s, member_from_description(s.manikin->member), r);

@@ -505,6 +505,8 @@ std::string binary_stl(const std::vector<Vec3>& v, const std::vector<std::array<
 
 }  // namespace
 
+bool written_as_triangles(const Obstacle& o, const MjcfOptions& options) { return cut_into_triangles(o, options); }
+
 std::string make_mjcf(const Robot& robot, const Scene& scene, const MjcfOptions& options) {
   if (!(options.timestep > 0.0)) throw std::invalid_argument("MJCF: the timestep must be positive");
   return Writer(robot, scene, options).write();
