@@ -324,12 +324,23 @@ void parallel_for(size_t n, const std::function<void(size_t)>& body, int threads
   return;
 #endif
   // Grain 1: the items are whole plans of very different lengths (ms to seconds).
-  tbb::task_arena arena(workers);
-  arena.execute([&] {
+  const auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t i = r.begin(); i != r.end(); ++i) body(i);
     });
-  });
+  };
+  // Nested (an item of an outer parallel_for that runs one of its own, as a member's
+  // accessibility strategies beside its dynamics): in the outer arena, whose threads take the
+  // inner items as they finish their own. An arena of its own would keep them out: a thread
+  // waiting for the outer loop cannot enter another arena, so the inner items would run on
+  // the one thread that started them.
+  if (tbb::this_task_arena::current_thread_index() != tbb::task_arena::not_initialized &&
+      tbb::this_task_arena::max_concurrency() <= workers) {
+    run();
+    return;
+  }
+  tbb::task_arena arena(workers);
+  arena.execute(run);
 }
 
 MemberPlan plan_member(const Scenario& s, const CollisionModel& world, const std::string& member) {
