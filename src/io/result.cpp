@@ -175,55 +175,83 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
 }
 
 namespace {
-// A lower bound on the length of j.dump(), counted no further than `limit` (one character per
-// value, the brackets, commas, quotes and colons): a container whose bound is over the line's
-// room cannot fit on it, and need not be written out to find that (evaluation.json's long
-// sample arrays were written once per enclosing level).
-size_t compact_lower_bound(const nlohmann::json& j, size_t limit) {
-  if (!j.is_array() && !j.is_object()) return 1;
-  size_t n = 2 + (j.empty() ? 0 : j.size() - 1);
-  for (auto it = j.begin(); it != j.end() && n <= limit; ++it) {
-    if (j.is_object()) n += it.key().size() + 3;
-    n += compact_lower_bound(*it, limit - std::min(limit, n));
-  }
-  return n;
-}
+// evaluation.json holds hundreds of thousands of numbers (3.5 MB for the office sequence), so
+// the layout writes each value once, straight into the output: nlohmann's own serializer (the
+// text of j.dump(), number for number) appends leaves, and whether a container fits on the
+// line is found by writing it compactly into a scratch buffer that stops at the line's room.
+using Serializer = nlohmann::detail::serializer<nlohmann::json>;
 
-void format_value(const nlohmann::json& j, int indent, std::string& out) {
-  const bool container = j.is_array() || j.is_object();
-  if (!container || j.empty()) {
-    out += j.dump();
-    return;
-  }
-  if (indent > 0 && compact_lower_bound(j, 100) + static_cast<size_t>(indent) <= 100) {
-    const std::string compact = j.dump();
-    if (compact.size() + static_cast<size_t>(indent) <= 100) {
-      out += compact;
+constexpr size_t kLine = 100;  // characters
+constexpr auto kStrict = nlohmann::detail::error_handler_t::strict;  // as j.dump()
+
+class Layout {
+ public:
+  explicit Layout(std::string& out)
+      : out_(out), to_out_(nlohmann::detail::output_adapter<char>(out), ' ', kStrict),
+        to_scratch_(nlohmann::detail::output_adapter<char>(scratch_), ' ', kStrict) {}
+
+  void value(const nlohmann::json& j, int indent) {
+    const bool container = j.is_array() || j.is_object();
+    if (!container || j.empty()) {
+      to_out_.dump(j, false, false, 0);
       return;
     }
-  }
-  const std::string pad(static_cast<size_t>(indent) + 2, ' ');
-  out += j.is_array() ? "[\n" : "{\n";
-  bool first = true;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (!first) out += ",\n";
-    first = false;
-    out += pad;
-    if (j.is_object()) {
-      out += nlohmann::json(it.key()).dump();
-      out += ": ";
+    if (indent > 0) {
+      scratch_.clear();
+      if (compact(j, kLine - std::min(kLine, static_cast<size_t>(indent)))) {
+        out_ += scratch_;
+        return;
+      }
     }
-    format_value(*it, indent + 2, out);
+    const std::string pad(static_cast<size_t>(indent) + 2, ' ');
+    out_ += j.is_array() ? "[\n" : "{\n";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) out_ += ",\n";
+      first = false;
+      out_ += pad;
+      if (j.is_object()) {
+        to_out_.dump(nlohmann::json(it.key()), false, false, 0);
+        out_ += ": ";
+      }
+      value(*it, indent + 2);
+    }
+    out_ += '\n';
+    out_.append(static_cast<size_t>(indent), ' ');
+    out_ += j.is_array() ? ']' : '}';
   }
-  out += '\n';
-  out.append(static_cast<size_t>(indent), ' ');
-  out += j.is_array() ? ']' : '}';
-}
+
+ private:
+  // j.dump() appended to scratch_, given up (false) as soon as scratch_ is longer than room.
+  bool compact(const nlohmann::json& j, size_t room) {
+    if (!j.is_array() && !j.is_object()) {
+      to_scratch_.dump(j, false, false, 0);
+      return scratch_.size() <= room;
+    }
+    scratch_ += j.is_array() ? '[' : '{';
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (!first) scratch_ += ',';
+      first = false;
+      if (j.is_object()) {
+        to_scratch_.dump(nlohmann::json(it.key()), false, false, 0);
+        scratch_ += ':';
+      }
+      if (scratch_.size() > room || !compact(*it, room)) return false;
+    }
+    scratch_ += j.is_array() ? ']' : '}';
+    return scratch_.size() <= room;
+  }
+
+  std::string& out_;
+  std::string scratch_;
+  Serializer to_out_, to_scratch_;
+};
 }  // namespace
 
 std::string format_json(const nlohmann::json& j) {
   std::string out;
-  format_value(j, 0, out);
+  Layout(out).value(j, 0);
   out += '\n';
   return out;
 }
