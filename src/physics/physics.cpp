@@ -183,6 +183,18 @@ void subtract_load(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d,
 
 bool has_load(const HandLoad& load) { return load.mass != 0.0 || !load.force.isZero(0.0); }
 
+// After an inverse dynamics on d: the load's force (into force_out) and its torques taken off tau.
+void subtract_hand_load(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, const HandLoad& load, VecX& tau,
+                        Vec3* force_out) {
+  Vec3 F = Vec3::Zero();
+  if (has_load(load)) {
+    const int f = load_frame(M, load);
+    F = load_force(M, d, f, load);
+    subtract_load(M, D, d, f, load_point(M, d, f, load.point), F, tau);
+  }
+  if (force_out) *force_out = F;
+}
+
 // Inverse dynamics into d (m_inv) at (q, qd, qdd), the load subtracted; F returns the load's force.
 VecX inverse_into(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, const VecX& q, const VecX& qd,
                   const VecX& qdd, const HandLoad& load, Vec3* force_out = nullptr) {
@@ -191,13 +203,7 @@ VecX inverse_into(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, 
   const int n = static_cast<int>(M.dof_qvel.size());
   VecX tau(n);
   for (int k = 0; k < n; ++k) tau[k] = d->qfrc_inverse[M.dof_qvel[static_cast<size_t>(k)]];
-  Vec3 F = Vec3::Zero();
-  if (has_load(load)) {
-    const int f = load_frame(M, load);
-    F = load_force(M, d, f, load);
-    subtract_load(M, D, d, f, load_point(M, d, f, load.point), F, tau);
-  }
-  if (force_out) *force_out = F;
+  subtract_hand_load(M, D, d, load, tau, force_out);
   return tau;
 }
 
@@ -222,13 +228,7 @@ VecX inverse_at_current(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjDat
     const int c = M.dof_qvel[static_cast<size_t>(k)];
     tau[k] = D.rne[static_cast<size_t>(c)] + (M.m->dof_armature[c] * d->qacc[c] - d->qfrc_passive[c]);
   }
-  Vec3 F = Vec3::Zero();
-  if (has_load(load)) {
-    const int f = load_frame(M, load);
-    F = load_force(M, d, f, load);
-    subtract_load(M, D, d, f, load_point(M, d, f, load.point), F, tau);
-  }
-  if (force_out) *force_out = F;
+  subtract_hand_load(M, D, d, load, tau, force_out);
   return tau;
 }
 

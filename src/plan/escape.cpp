@@ -466,6 +466,23 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
 
 // ---- goal postures -----------------------------------------------------------------------
 
+namespace {
+// IK toward the problem's goal: a quarter of its tolerance, and its rotation when it asks for
+// a whole one (`rotation` then points at it, else null).
+IkOptions goal_ik_options(const PlanProblem& problem, int max_iterations, const Mat3*& rotation) {
+  IkOptions ik;
+  ik.tolerance = std::max(1e-7, 0.25 * problem.goal.tolerance);
+  ik.max_iterations = max_iterations;
+  rotation = nullptr;
+  if (problem.goal.orientation == OrientationKind::rotation) {
+    ik.orientation = true;
+    ik.orientation_weight = problem.goal.orientation_weight;
+    rotation = &problem.goal.rotation;
+  }
+  return ik;
+}
+}  // namespace
+
 FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const std::vector<int>& dofs,
                            const VecX& comfortable) {
   constexpr int kFreeSeeds = 24;
@@ -480,15 +497,8 @@ FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const s
     lo[d] = std::isfinite(j.lower) ? j.lower : -pi;
     hi[d] = std::isfinite(j.upper) ? j.upper : pi;
   }
-  IkOptions ik;
-  ik.tolerance = std::max(1e-7, 0.25 * problem.goal.tolerance);
-  ik.max_iterations = 300;
   const Mat3* rotation = nullptr;
-  if (problem.goal.orientation == OrientationKind::rotation) {
-    ik.orientation = true;
-    ik.orientation_weight = problem.goal.orientation_weight;
-    rotation = &problem.goal.rotation;
-  }
+  const IkOptions ik = goal_ik_options(problem, 300, rotation);
   KinematicData kin(model);
   std::mt19937 rng(kSeed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -528,17 +538,10 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
-  IkOptions ik;
-  ik.tolerance = std::max(1e-7, 0.25 * problem.goal.tolerance);
-  ik.max_iterations = 200;
   // A reach with a whole rotation asks IK for it; one with an axis keeps the IK solutions
   // whose axis happens to lie within the tolerance (goal_error below decides for both).
   const Mat3* rotation = nullptr;
-  if (problem.goal.orientation == OrientationKind::rotation) {
-    ik.orientation = true;
-    ik.orientation_weight = problem.goal.orientation_weight;
-    rotation = &problem.goal.rotation;
-  }
+  const IkOptions ik = goal_ik_options(problem, 200, rotation);
   // The inactive joints stay at the start posture; IK seeds and moves only the active ones.
   VecX q0 = subset ? problem.start : VecX(n);
   // Seeds: uniformly over the joint ranges; then, if that found fewer than `count` goals, near
