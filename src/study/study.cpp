@@ -323,10 +323,18 @@ void parallel_for(size_t n, const std::function<void(size_t)>& body, int threads
   for (std::thread& t : pool) t.join();
   return;
 #endif
-  // Grain 1: the items are whole plans of very different lengths (ms to seconds).
+  // Grain 1: the items are whole plans of very different lengths (ms to seconds). Each item
+  // counts as "inside a parallel_for" on its thread while it runs.
+  static thread_local int depth = 0;
   const auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 1), [&](const tbb::blocked_range<size_t>& r) {
-      for (size_t i = r.begin(); i != r.end(); ++i) body(i);
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        struct Inside {
+          Inside() { ++depth; }
+          ~Inside() { --depth; }
+        } inside;
+        body(i);
+      }
     });
   };
   // Nested (an item of an outer parallel_for that runs one of its own, as a member's
@@ -334,8 +342,7 @@ void parallel_for(size_t n, const std::function<void(size_t)>& body, int threads
   // inner items as they finish their own. An arena of its own would keep them out: a thread
   // waiting for the outer loop cannot enter another arena, so the inner items would run on
   // the one thread that started them.
-  if (tbb::this_task_arena::current_thread_index() != tbb::task_arena::not_initialized &&
-      tbb::this_task_arena::max_concurrency() <= workers) {
+  if (depth > 0 && tbb::this_task_arena::max_concurrency() <= workers) {
     run();
     return;
   }
