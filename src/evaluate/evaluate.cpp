@@ -266,15 +266,18 @@ bool has_triangle_pieces(const Scene& scene) {
   return false;
 }
 
-bool stayed_within(const std::vector<Eigen::AlignedBox3d>& replayed, const std::vector<Eigen::AlignedBox3d>& planned,
-                   double margin) {
-  if (replayed.size() != planned.size()) return false;
-  for (size_t i = 0; i < replayed.size(); ++i) {
-    if (replayed[i].isEmpty()) continue;
-    if (planned[i].isEmpty()) return false;
-    const Eigen::AlignedBox3d allowed(planned[i].min() - Vec3::Constant(margin), planned[i].max() + Vec3::Constant(margin));
-    if (!allowed.contains(replayed[i])) return false;
-  }
+// The boxes grown by `margin` (m) on every side; an empty box stays empty.
+std::vector<Eigen::AlignedBox3d> grown(std::vector<Eigen::AlignedBox3d> boxes, double margin) {
+  for (Eigen::AlignedBox3d& b : boxes)
+    if (!b.isEmpty()) b = Eigen::AlignedBox3d(b.min() - Vec3::Constant(margin), b.max() + Vec3::Constant(margin));
+  return boxes;
+}
+
+// Whether each link's replayed box lies inside its allowed box (a link that never moved: yes).
+bool stayed_within(const std::vector<Eigen::AlignedBox3d>& replayed, const std::vector<Eigen::AlignedBox3d>& allowed) {
+  if (replayed.size() != allowed.size()) return false;
+  for (size_t i = 0; i < replayed.size(); ++i)
+    if (!replayed[i].isEmpty() && !allowed[i].contains(replayed[i])) return false;
   return true;
 }
 
@@ -598,8 +601,12 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
         // enter it: the robot alone, whose compiled model a study's design points share.
         // With the replay, the scene near the planned motion (kReplayReach above).
         const bool near_only = s.evaluation.replay && has_triangle_pieces(s.scene);
+        std::vector<Eigen::AlignedBox3d> planned;  // each link's box along the timeline
         MjcfOptions mo;
-        if (near_only) mo.pieces_near = swept_link_bounds(s.robot, r.timeline.q, kReplayReach);
+        if (near_only) {
+          planned = swept_link_bounds(s.robot, r.timeline.q);
+          mo.pieces_near = grown(planned, kReplayReach);
+        }
         phys = std::make_unique<PhysicsModel>(s.robot, s.evaluation.replay ? s.scene : Scene{}, mo);
         pdata = std::make_unique<PhysicsData>(*phys);
         stage("physics_model");
@@ -607,7 +614,7 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
         stage("torques");
         if (s.evaluation.replay) {
           r.replay_summary = replay_motions(s, *phys, *pdata, motions);
-          if (near_only && !stayed_within(r.replay_summary.link_bounds, mo.pieces_near, kReplayStay - kReplayReach)) {
+          if (near_only && !stayed_within(r.replay_summary.link_bounds, grown(planned, kReplayStay))) {
             // The replay strayed from the plan (a contact pushed it away): again, with every piece.
             phys = std::make_unique<PhysicsModel>(s.robot, s.scene);
             pdata = std::make_unique<PhysicsData>(*phys);

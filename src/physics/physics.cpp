@@ -420,14 +420,16 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
 
     // the controller, at the current state
     Vec3 F = Vec3::Zero();
-    if (split) {
-      // mj_step's position and velocity stages, which the computed torque reads: it is the
-      // inverse dynamics at this very state
-      mj_step1(M.m, d);
-      tau = inverse_at_current(M, D, d, qdd_ref + kp * e + kd * ed, options.load, &F);
-    } else if (options.control == ReplayOptions::Control::computed_torque) {
+    if (options.control == ReplayOptions::Control::computed_torque) {
       const VecX a = qdd_ref + kp * e + kd * ed;
-      tau = inverse_into(M, D, s, q, qd, a, options.load, &F);
+      if (split) {
+        // mj_step's position and velocity stages, which the computed torque reads: it is the
+        // inverse dynamics at this very state
+        mj_step1(M.m, d);
+        tau = inverse_at_current(M, D, d, a, options.load, &F);
+      } else {
+        tau = inverse_into(M, D, s, q, qd, a, options.load, &F);
+      }
     } else {
       // load force at the current state (the reference acceleration), then the feed-forward
       // and the diagonal of M at the reference
