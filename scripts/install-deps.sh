@@ -6,7 +6,7 @@ packages=(
   libeigen3-dev libfcl-dev libompl-dev libboost-filesystem-dev libboost-system-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libassimp-dev
   libboost-serialization-dev libode-dev
-  libmujoco-dev libembree-dev libtbb-dev libsqlite3-dev
+  libmujoco-dev libembree-dev libtbb-dev libsqlite3-dev libjemalloc-dev
   openmpi-bin libopenmpi-dev libpagmo-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev nodejs npm chromium

@@ -642,6 +642,89 @@ TEST(PhysicsReplay, PiecesFarFromTheMotionLeftOutTheSameReplay) {
   }
 }
 
+TEST(PhysicsReplay, ContactFilterKeepsEveryContactMuJoCoFinds) {
+  // The physics layer's contact filter (mjcb_contactfilter) leaves out the geom pairs whose
+  // boxes are apart. Over random postures of a manikin among a turned box, a sphere, a
+  // cylinder and a capsule (convex meshes of 64 and more vertices) and an open box of
+  // triangle pieces, with self-collision on: MuJoCo's contacts with the filter are those
+  // without it, in the same order, bit for bit; and the filter did leave pairs out.
+  const Robot robot = make_manikin(member_from_description("female P50"));
+  Scene scene;
+  scene.obstacles.push_back(make_box("desk", Vec3(0.45, 0.0, 1.0), Vec3(0.3, 0.8, 0.04),
+                                     Eigen::AngleAxisd(0.4, Vec3(1, 1, 0).normalized()).toRotationMatrix()));
+  scene.obstacles.push_back(make_sphere("ball", Vec3(0.2, -0.4, 1.3), 0.15));
+  scene.obstacles.push_back(make_cylinder("post", Vec3(0.3, 0.35, 1.1), 0.05, 0.8, Vec3(0, 0.3, 1).normalized()));
+  scene.obstacles.push_back(make_capsule("bar", Vec3(-0.3, 0.0, 1.5), 0.04, 0.9, Vec3(0, 1, 0)));
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 3>> t;
+  append_box_surface(v, t, Vec3(0.0, 0.0, 0.85), Vec3(0.5, 0.5, 0.5), 0.25);
+  t.erase(t.begin(), t.begin() + 8);  // one face left open
+  scene.obstacles.push_back(make_mesh("crate", v, t));
+  MjcfOptions opt;
+  opt.self_collision = true;
+  const PhysicsModel phys(robot, scene, opt);  // installs the filter
+  const mjfConFilt filter = mjcb_contactfilter;
+  ASSERT_NE(filter, nullptr);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "manikin_contact_filter";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "model.xml").string();
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_TRUE(f);
+    std::fputs(phys.mjcf().c_str(), f);
+    std::fclose(f);
+  }
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(m) << err;
+  mjData* d = mj_makeData(m);
+  // the filter, counting the pairs of a scene geom (world body) and a robot geom it leaves out
+  static mjfConFilt wrapped;
+  static int scene_pairs_left_out;
+  wrapped = filter;
+  scene_pairs_left_out = 0;
+  const mjfConFilt counting = [](const mjModel* mm, mjData* dd, int g1, int g2) {
+    const int out = wrapped(mm, dd, g1, g2);
+    if (out && (mm->geom_bodyid[g1] == 0) != (mm->geom_bodyid[g2] == 0)) ++scene_pairs_left_out;
+    return out;
+  };
+  std::vector<int> qpos;  // our DOF k -> MuJoCo's qpos address
+  for (int k = 0; k < robot.model.num_dof(); ++k)
+    qpos.push_back(m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, robot.model.joint(robot.model.frame_of_dof(k)).name.c_str())]);
+  std::mt19937 rng(7);
+  int contacts = 0, postures_in_contact = 0;
+  for (int i = 0; i < 400; ++i) {
+    const VecX q = random_posture(robot.model, rng);
+    for (int k = 0; k < robot.model.num_dof(); ++k) d->qpos[qpos[static_cast<size_t>(k)]] = q[k];
+    mj_kinematics(m, d);
+    mjcb_contactfilter = counting;
+    mj_collision(m, d);
+    const std::vector<mjContact> filtered(d->contact, d->contact + d->ncon);
+    mjcb_contactfilter = nullptr;  // MuJoCo's own filter
+    mj_collision(m, d);
+    ASSERT_EQ(static_cast<int>(filtered.size()), d->ncon) << "posture " << i;
+    for (int c = 0; c < d->ncon; ++c) {
+      const mjContact& a = filtered[static_cast<size_t>(c)];
+      const mjContact& b = d->contact[c];
+      ASSERT_EQ(a.geom1, b.geom1) << "posture " << i << " contact " << c;
+      ASSERT_EQ(a.geom2, b.geom2);
+      ASSERT_EQ(a.dist, b.dist);
+      for (int j = 0; j < 3; ++j) ASSERT_EQ(a.pos[j], b.pos[j]);
+      for (int j = 0; j < 9; ++j) ASSERT_EQ(a.frame[j], b.frame[j]);
+    }
+    contacts += d->ncon;
+    postures_in_contact += d->ncon > 0;
+  }
+  mjcb_contactfilter = filter;
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  std::printf("[ contacts ] 400 postures: %d contacts in %d of them; %d scene pairs left out by their boxes\n",
+              contacts, postures_in_contact, scene_pairs_left_out);
+  EXPECT_GT(postures_in_contact, 40);
+  EXPECT_GT(scene_pairs_left_out, 1000);
+}
+
 TEST(PhysicsReplay, HoldAfterTheEnd) {
   const Robot arm = make_arm3dof(0.4, 0.3, 0.025);
   const PhysicsModel model(arm);

@@ -115,6 +115,88 @@ mjModel* load_from_memory(const std::string& xml) {
   return m;
 }
 
+// ---- the contact filter --------------------------------------------------------------------
+//
+// MuJoCo 2.2 tests every geom of the world body against every robot geom at every step, and a
+// robot geom against another body's whenever their bodies' boxes meet; a pair passes on to its
+// narrow phase (mjc_CapsuleBox, libccd for meshes: the replay's most expensive part) when its
+// bounding spheres meet, and a long desk's sphere holds most of a seated person's arm. This
+// callback (mjcb_contactfilter, MuJoCo's hook for replacing its filter) first applies MuJoCo's
+// own filter (mj_contactFilter of engine_collision_driver.c, which a callback replaces), then
+// leaves out a pair whose world-aligned boxes are farther apart than the pair's margin: its
+// geoms are then farther apart than that too, so its narrow phase would have found no contact.
+// The contacts, and everything after them, are the same bit for bit; only the work is less.
+
+// The world-aligned box of geom g at data d's kinematics (false: no finite box known here, a
+// plane or height field, or a mesh of many vertices, which MuJoCo's own sphere test handles).
+bool geom_world_box(const mjModel* m, const mjData* d, int g, mjtNum lo[3], mjtNum hi[3]) {
+  const mjtNum* p = d->geom_xpos + 3 * g;
+  const mjtNum* R = d->geom_xmat + 9 * g;  // row-major: R[3 * i + j]
+  const mjtNum* s = m->geom_size + 3 * g;
+  mjtNum ext[3];
+  switch (m->geom_type[g]) {
+    case mjGEOM_SPHERE:
+      for (int i = 0; i < 3; ++i) ext[i] = s[0];
+      break;
+    case mjGEOM_CAPSULE:
+    case mjGEOM_CYLINDER:  // within its capsule's box
+      for (int i = 0; i < 3; ++i) ext[i] = std::abs(R[3 * i + 2]) * s[1] + s[0];
+      break;
+    case mjGEOM_BOX:
+      for (int i = 0; i < 3; ++i)
+        ext[i] = std::abs(R[3 * i]) * s[0] + std::abs(R[3 * i + 1]) * s[1] + std::abs(R[3 * i + 2]) * s[2];
+      break;
+    case mjGEOM_ELLIPSOID:  // within the box of its bounding box
+      for (int i = 0; i < 3; ++i)
+        ext[i] = std::abs(R[3 * i]) * s[0] + std::abs(R[3 * i + 1]) * s[1] + std::abs(R[3 * i + 2]) * s[2];
+      break;
+    case mjGEOM_MESH: {
+      const int mesh = m->geom_dataid[g];
+      const int nv = mesh >= 0 ? m->mesh_vertnum[mesh] : 0;
+      if (nv <= 0 || nv > 64) return false;  // a triangle's prism has 6
+      const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+      for (int i = 0; i < 3; ++i) lo[i] = hi[i] = p[i];
+      for (int k = 0; k < nv; ++k)
+        for (int i = 0; i < 3; ++i) {
+          const mjtNum w = p[i] + R[3 * i] * v[3 * k] + R[3 * i + 1] * v[3 * k + 1] + R[3 * i + 2] * v[3 * k + 2];
+          lo[i] = std::min(lo[i], w);
+          hi[i] = std::max(hi[i], w);
+        }
+      // the floats' rounding: a micrometre more on every side
+      for (int i = 0; i < 3; ++i) {
+        lo[i] -= 1e-6;
+        hi[i] += 1e-6;
+      }
+      return true;
+    }
+    default:
+      return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = p[i] - ext[i];
+    hi[i] = p[i] + ext[i];
+  }
+  return true;
+}
+
+int exact_contact_filter(const mjModel* m, mjData* d, int g1, int g2) {
+  // MuJoCo's filter: contype / conaffinity, one weld body, a weld body and its parent's
+  const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) && !(m->geom_contype[g2] & m->geom_conaffinity[g1])) return 1;
+  if (w1 == w2) return 1;
+  const bool filter_parent = !(m->opt.disableflags & mjDSBL_FILTERPARENT) && w1 && w2;
+  if (filter_parent && (w1 == m->body_weldid[m->body_parentid[w2]] || w2 == m->body_weldid[m->body_parentid[w1]]))
+    return 1;
+  // the boxes, apart by more than the margin MuJoCo will use (not when the options override it)
+  if (m->opt.enableflags & mjENBL_OVERRIDE) return 0;
+  mjtNum lo1[3], hi1[3], lo2[3], hi2[3];
+  if (!geom_world_box(m, d, g1, lo1, hi1) || !geom_world_box(m, d, g2, lo2, hi2)) return 0;
+  const mjtNum margin = std::max(m->geom_margin[g1], m->geom_margin[g2]);
+  for (int i = 0; i < 3; ++i)
+    if (lo1[i] > hi2[i] + margin || lo2[i] > hi1[i] + margin) return 1;
+  return 0;
+}
+
 const char* warning_name(int i) {
   static const char* names[] = {"inertia", "contactfull", "cnstrfull", "vgeomfull",
                                 "badqpos", "badqvel",     "badqacc",   "badctrl"};
@@ -241,6 +323,8 @@ PhysicsModel::PhysicsModel(const Robot& robot, const Scene& scene, const MjcfOpt
   Impl& M = *impl_;
   M.robot = robot;
   M.xml = make_mjcf(robot, scene, options);
+  static std::once_flag filter_installed;
+  std::call_once(filter_installed, [] { mjcb_contactfilter = exact_contact_filter; });
   M.m = load_from_memory(M.xml);
   M.m_inv = mj_copyModel(nullptr, M.m);
   M.m_inv->opt.disableflags |= mjDSBL_CONSTRAINT;
