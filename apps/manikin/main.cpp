@@ -33,6 +33,7 @@
 #include <thread>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -81,7 +82,17 @@ fs::path output_dir(const Scenario& s, const std::string& out) {
 // message) when that fails.
 bool write_outputs(OutputFolder& folder, const std::vector<std::pair<std::string, std::string>>& files) {
   try {
-    for (const auto& [name, content] : files) folder.write(name, content);
+    // The files side by side: each write ends with an fsync, which waits for the disk.
+    std::vector<std::exception_ptr> failed(files.size());
+    parallel_for(files.size(), [&](size_t i) {
+      try {
+        folder.write(files[i].first, files[i].second);
+      } catch (...) {
+        failed[i] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& f : failed)
+      if (f) std::rethrow_exception(f);
     folder.commit();
   } catch (const std::exception& e) {
     std::cerr << "error: " << printable(e.what()) << "\n";
@@ -462,8 +473,15 @@ int run_evaluate(const EvaluateArgs& a) {
     progress.update(done, total, what);
   });
   progress.finish();
-  const std::string json_text = format_json(evaluation_to_json(e));
-  const std::string html = evaluation_report_html(e);
+  // evaluation.json and the report side by side (each reads only the evaluation)
+  std::string json_text, html;
+  parallel_for(
+      2,
+      [&](size_t i) {
+        if (i == 0) json_text = format_json(evaluation_to_json(e));
+        else html = evaluation_report_html(e);
+      },
+      a.threads);
   if (!write_outputs(folder, {{"evaluation.json", json_text}, {"report.html", html}})) return 1;
   // 0: every member reached every task; 3: someone did not (the verdicts say who and why).
   const int status = all_reached(e) ? 0 : 3;

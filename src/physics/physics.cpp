@@ -479,7 +479,8 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
   const int steps = std::max(1, static_cast<int>(std::llround(total / h)));
   std::map<std::pair<std::string, std::string>, ReplayContact> contacts;  // by (part, obstacle)
   double sum_e2 = 0.0, sum_h2 = 0.0;
-  VecX q(n), qd(n), e(n), ed(n), tau(n);
+  VecX q(n), qd(n), e(n), ed(n), tau(n), last_q_ref;
+  Vec3 hand_ref = Vec3::Zero();
   for (int step = 0; step <= steps; ++step) {
     const double t = step * h;
     trajectory.evaluate(std::min(t, trajectory.duration), q_ref, qd_ref, qdd_ref);
@@ -492,8 +493,11 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     // tracking: joints, and the hand (the load's point) by our forward kinematics
     r.max_joint_error = std::max(r.max_joint_error, e.cwiseAbs().maxCoeff());
     sum_e2 += e.squaredNorm();
-    forward_kinematics(km, D.kin, q_ref);
-    const Vec3 hand_ref = D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point);
+    if (step == 0 || q_ref != last_q_ref) {  // unchanged while the hold keeps the last posture
+      forward_kinematics(km, D.kin, q_ref);
+      hand_ref = D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point);
+      last_q_ref = q_ref;
+    }
     forward_kinematics(km, D.kin, q);
     grow_link_bounds(M.robot, D.kin, r.link_bounds);
     const double he = (D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point) - hand_ref).norm();
