@@ -93,8 +93,10 @@ TEST(ComfortObjective, ExamplesEndMoreComfortablyThanThePapersRule) {
     EXPECT_LE(comfort.r.final_discomfort, distance.r.final_discomfort + 1e-9) << f;
     lower += comfort.r.final_discomfort < distance.r.final_discomfort - 1e-6;
     EXPECT_TRUE(comfort.moved_near_limit().empty()) << f << ": " << join_words(comfort.moved_near_limit());
-    // The trunk does not twist (the side bend is looked at below).
+    // The trunk neither twists nor bends sideways by 10 deg or more (issue 9's target; the
+    // settle on the target, settle_at_goal, brings the trunk up after the greedy walk).
     EXPECT_LT(std::abs(comfort.dof("lumbar_rotation")), 10 * deg) << f;
+    EXPECT_LT(std::abs(comfort.dof("lumbar_lateral_bend")), 10 * deg) << f;
   }
   EXPECT_EQ(lower, checked);  // strictly lower on every one
 }
@@ -103,10 +105,14 @@ TEST(ComfortObjective, TheP5WomanTakesTheMouseLeaningLessThanWithThePapersRule) 
   const ExampleRun comfort("examples/office/mouse-female-p5.yaml", SooObjective::comfort);
   const ExampleRun distance("examples/office/mouse-female-p5.yaml", SooObjective::distance);
   ASSERT_EQ(comfort.r.status, PlanStatus::reached);
-  // The paper's rule leans her 16.5 deg sideways with the wrist 3 deg from its limit; comfort
-  // leans less (12 deg: the greedy walk still lifts the hand over the desk's edge with the
-  // trunk; the 10 deg target of issue 9 is missed here, see docs/planner-comparison.md).
+  // The paper's rule leans her 16.5 deg sideways with the wrist 3 deg from its limit; the
+  // comfort walk lifts the hand over the desk's edge with the trunk too (12 deg), and then
+  // settles on the mouse, the hand kept there, the trunk upright.
   EXPECT_LT(std::abs(comfort.dof("lumbar_lateral_bend")), std::abs(distance.dof("lumbar_lateral_bend")));
+  EXPECT_LT(std::abs(comfort.dof("lumbar_lateral_bend")), 3 * deg);
+  ASSERT_EQ(comfort.r.tasks.size(), 1u);
+  EXPECT_GE(comfort.r.tasks[0].settle_waypoints, 1);
+  EXPECT_EQ(distance.r.tasks[0].settle_waypoints, 0);  // the paper's rule does not settle
   EXPECT_LT(comfort.r.final_discomfort, 0.01 * distance.r.final_discomfort);
   // Recruitment: the arm moves before the trunk.
   const KinematicModel& km = comfort.s.robot.model;
@@ -144,6 +150,39 @@ TEST(ComfortObjective, ThePapersCasesKeepTheDistanceRule) {
   o.objective = SooObjective::comfort;
   const PlanResult b = plan_soo(p, o, nullptr, {});  // p.comfort is empty: nothing to rank by
   EXPECT_EQ(a.path, b.path);
+}
+
+TEST(Settle, TheHandStaysOnTheTargetWhileTheTrunkComesUp) {
+  // The P5 woman touches the far screen point with the torso free: the greedy walk ends bent
+  // 24 deg sideways; the settle brings side bend and twist under 10 deg, every settle move
+  // keeping the goal reached (checked here at 200 samples a move, ten times the settle's own)
+  // and free of collisions, each waypoint more comfortable than the one before.
+  const ExampleRun run("examples/office/screen-female-p5-torso.yaml", SooObjective::comfort);
+  ASSERT_EQ(run.r.status, PlanStatus::reached);
+  ASSERT_EQ(run.r.tasks.size(), 1u);
+  const TaskOutcome& t = run.r.tasks[0];
+  ASSERT_GE(t.settle_waypoints, 1);
+  const CollisionModel world(run.s.robot, run.s.scene, run.s.collision);
+  const PlanProblem p = make_problem(run.s, world, 0);
+  const KinematicModel& km = run.s.robot.model;
+  KinematicData kin(km);
+  const size_t end = static_cast<size_t>(t.last_waypoint), begin = end - static_cast<size_t>(t.settle_waypoints);
+  const double bend_before = std::abs(run.r.path[begin][km.dof_index("lumbar_lateral_bend")]);
+  EXPECT_GT(bend_before, 15 * deg);  // where the walk left her
+  for (size_t i = begin; i < end; ++i) {
+    const VecX& a = run.r.path[i];
+    const VecX& b = run.r.path[i + 1];
+    for (int k = 0; k <= 200; ++k)
+      ASSERT_TRUE(goal_error(p, end_effector_frame(p, kin, a + (b - a) * (k / 200.0))).reached) << "move " << i << " sample " << k;
+    EXPECT_LT(discomfort(km, p.comfort, b), discomfort(km, p.comfort, a));
+  }
+  CollisionData data(world);
+  EXPECT_TRUE(path_is_free(world, data, {run.r.path.begin() + static_cast<long>(begin), run.r.path.end()}));
+  EXPECT_TRUE(run.r.collision_free);
+  EXPECT_LT(std::abs(run.dof("lumbar_lateral_bend")), 10 * deg);
+  EXPECT_LT(std::abs(run.dof("lumbar_rotation")), 10 * deg);
+  // Nothing to settle when the goal is not reached: the start is 60 cm from the point.
+  EXPECT_TRUE(settle_at_goal(p, {run.s.start}, run.s.soo.active_dofs).empty());
 }
 
 TEST(GoalPostures, TheLeastUncomfortableComeFirst) {

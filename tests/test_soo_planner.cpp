@@ -83,9 +83,16 @@ TEST(ThreadsSooPlanner, PersonAnswersTheMaintenanceStallLaterFromAnotherThread) 
   EXPECT_EQ(planner.snapshot().guide_points_left, 2);
 
   EXPECT_EQ(planner.run().state, SooState::reached);
-  const PlanResult r = planner.finish();
+  PlanResult r = planner.finish();
   EXPECT_EQ(r.status, PlanStatus::reached);
   EXPECT_EQ(r.iterations, scripted.iterations);
+  // plan_scenario then settles on the target (the comfort objective): the same settle here.
+  ASSERT_EQ(m.options.objective, SooObjective::comfort);
+  const std::vector<VecX> settle = settle_at_goal(m.problem, r.path, m.options.active_dofs);
+  EXPECT_GT(settle.size(), 0u);
+  EXPECT_EQ(static_cast<int>(settle.size()), scripted.tasks.front().settle_waypoints);
+  r.path.insert(r.path.end(), settle.begin(), settle.end());
+  finish_result(m.problem, r);
   EXPECT_EQ(r.final_distance, scripted.final_distance);
   EXPECT_EQ(r.stall_count, 1);  // one stall, answered in two parts
   ASSERT_EQ(r.stalls.size(), 2u);

@@ -146,6 +146,9 @@ struct TaskOutcome {
   // That part is already shortcut_path's answer in the plan's world (soo-auto's path through an
   // escape): shortcutting it again gives it back unchanged, so the timeline need not.
   bool shortcut = false;
+  // The postures that end the task's part after its target was reached: the settle toward
+  // comfort with the hand kept on the target (settle_at_goal; the comfort objective only).
+  int settle_waypoints = 0;
   int first_stall = 0;           // its stalls: PlanResult::stalls[first_stall, first_stall + stalls)
   int stalls = 0;
   int iterations = 0;
@@ -330,7 +333,21 @@ FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const s
 // the target. The escape's goal postures (24 steps) and the studio's hand drag (a few steps a
 // pointer move) use it.
 VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q,
-                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps);
+                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps,
+                     std::vector<VecX>* trail = nullptr);  // each posture it moved to, in order
+
+// Settling after a reach: a person who has reached a point keeps the hand there and lets the
+// body come to a comfortable posture (the trunk upright, the wrist away from its limit), where
+// SOO's greedy walk ends wherever its last downhill step left it (a trunk bent over a desk's
+// edge). From the path's last posture, which must reach the problem's goal, comfort_refined
+// (max_steps) over the joints `dofs` (empty: all) moves toward comfort; the path gets its
+// steps in as few straight joint-space moves as keep the goal reached (goal_error, the
+// orientation included, at 20 samples a move) and are collision-free: from the settle's
+// posture the farthest step one such move reaches (the last, else halfway there, ...), as far
+// as any. The postures appended, in order (none: nothing to gain, or no such move). For
+// SooObjective::comfort runs (plan_scenario settles each reach).
+std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<VecX>& path,
+                                 const std::vector<int>& dofs, int max_steps = 60);
 
 // Fills end_effector, final_distance, collision_free for a result whose path is set.
 void finish_result(const PlanProblem& problem, PlanResult& result);

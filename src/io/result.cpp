@@ -161,6 +161,7 @@ nlohmann::json result_to_json(const Scenario& scenario, const PlanResult& result
       tj["verdict"] = verdict_to_json(o.verdict);
       tj["planner"] = o.planner;
       tj["waypoints"] = {o.first_waypoint, o.last_waypoint};
+      tj["settle_waypoints"] = o.settle_waypoints;
       tj["stalls"] = {o.first_stall, o.first_stall + o.stalls};
       tj["iterations"] = o.iterations;
       tj["final_distance"] = o.final_distance;

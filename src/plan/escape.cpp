@@ -416,7 +416,8 @@ double distance_to_target(const PlanProblem& problem, KinematicData& kin, const 
 
 // The goal posture toward comfort (plan.hpp).
 VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q_in,
-                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps) {
+                     const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation, int max_steps,
+                     std::vector<VecX>* trail) {
   const KinematicModel& model = problem.world->kinematics();
   const ComfortModel& comfort = problem.comfort;
   const int k = static_cast<int>(dofs.size());
@@ -455,6 +456,7 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
     if (r.converged && model.within_limits(r.q) && d_new < d_here) {
       q = r.q;
       d_here = d_new;
+      if (trail) trail->push_back(q);
       alpha = std::min(0.3, alpha * 1.5);
     } else {
       alpha *= 0.5;
@@ -482,6 +484,46 @@ IkOptions goal_ik_options(const PlanProblem& problem, int max_iterations, const 
   return ik;
 }
 }  // namespace
+
+std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<VecX>& path,
+                                 const std::vector<int>& dofs_in, int max_steps) {
+  const KinematicModel& model = problem.world->kinematics();
+  std::vector<VecX> out;
+  if (path.empty() || problem.comfort.empty() || problem.goal.kind != GoalKind::reach) return out;
+  KinematicData kin(model);
+  const VecX& from = path.back();
+  if (!goal_error(problem, end_effector_frame(problem, kin, from)).reached) return out;
+  std::vector<int> dofs = dofs_in;
+  if (dofs.empty())
+    for (int d = 0; d < model.num_dof(); ++d) dofs.push_back(d);
+  const Mat3* rotation = nullptr;
+  const IkOptions ik = goal_ik_options(problem, 100, rotation);
+  std::vector<VecX> trail;
+  comfort_refined(problem, kin, goal_frame(problem), from, dofs, ik, rotation, max_steps, &trail);
+  if (trail.empty()) return out;
+  CollisionData data(*problem.world);
+  // A move is kept when it is free and the goal stays reached along it (20 samples: the end
+  // effector drifts from the target by a smooth curve between two postures on it).
+  const auto holds = [&](const VecX& a, const VecX& b) {
+    for (int k = 1; k <= 20; ++k)
+      if (!goal_error(problem, end_effector_frame(problem, kin, a + (b - a) * (k / 20.0))).reached) return false;
+    return motion_is_free(*problem.world, data, a, b);
+  };
+  // Few moves: from where the settle is, the farthest refinement step that one move reaches
+  // (the last, else halfway there, ...), until the last step or none.
+  VecX at = from;
+  for (size_t i = 0; i < trail.size();) {
+    size_t j = trail.size() - 1;
+    while (!holds(at, trail[j])) {
+      if (j == i) return out;
+      j = i + (j - i) / 2;
+    }
+    out.push_back(trail[j]);
+    at = trail[j];
+    i = j + 1;
+  }
+  return out;
+}
 
 FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const std::vector<int>& dofs,
                            const VecX& comfortable) {

@@ -242,6 +242,16 @@ PlanResult plan_scenario(const Scenario& scenario, const CollisionModel& world, 
         out.shortcut = true;
         r.elapsed_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       }
+      // Under the comfort objective a reached target is settled on (the hand stays, the body
+      // comes to comfort): the walk ends wherever its last downhill step left the trunk.
+      if (r.status == PlanStatus::reached && opt.objective == SooObjective::comfort) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::vector<VecX> settle = settle_at_goal(problem, r.path, opt.active_dofs);
+        r.path.insert(r.path.end(), settle.begin(), settle.end());
+        out.settle_waypoints = static_cast<int>(settle.size());
+        if (!settle.empty()) out.shortcut = false;  // the settle is not shortcut_path's answer
+        r.elapsed_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      }
       finish_result(problem, r);
     }
     if (problem.comfort.empty() && !r.path.empty()) {
