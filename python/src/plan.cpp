@@ -279,6 +279,8 @@ void bind_plan(py::module_& m) {
       .def_readonly("attempted", &TaskOutcome::attempted)
       .def_readonly("first_waypoint", &TaskOutcome::first_waypoint, "Its part of PlanResult.path: [first, last].")
       .def_readonly("last_waypoint", &TaskOutcome::last_waypoint)
+      .def_readonly("settle_waypoints", &TaskOutcome::settle_waypoints,
+                    "Postures ending its part that settle on the reached target (the comfort objective).")
       .def_readonly("first_stall", &TaskOutcome::first_stall)
       .def_readonly("stalls", &TaskOutcome::stalls)
       .def_readonly("iterations", &TaskOutcome::iterations)
