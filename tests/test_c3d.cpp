@@ -340,6 +340,7 @@ TEST(C3d, ReadRefusesWhatIsNotARegularFile) {
   const fs::path file = temp_dir() / "file.c3d";
   std::ofstream(file, std::ios::binary) << s.bytes;
   EXPECT_EQ(read_c3d(file.string()).frame_count(), 4u);
+  fs::remove_all(temp_dir());
 }
 
 // ---- real files -----------------------------------------------------------------------------
