@@ -329,7 +329,9 @@ FreeReach free_space_reach(const PlanProblem& problem, const VecX& from, const s
 // A posture that meets the goal's target, moved toward comfort without leaving it: up to
 // `max_steps` steps down the gradient of the discomfort (problem.comfort) projected into the
 // null space of `frame`'s Jacobian (damped), each followed by IK to remove the drift, kept only
-// while the discomfort falls and IK holds the target. Over the joints `dofs`; `q` must be on
+// while the discomfort falls and IK holds the target. A goal with one axis along a direction
+// (OrientationKind::axis) keeps that axis in the null space too, and a step counts only while
+// the goal stays reached. Over the joints `dofs`; `q` must be on
 // the target. The escape's goal postures (24 steps) and the studio's hand drag (a few steps a
 // pointer move) use it.
 VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q,

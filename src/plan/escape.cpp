@@ -421,7 +421,10 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
   const KinematicModel& model = problem.world->kinematics();
   const ComfortModel& comfort = problem.comfort;
   const int k = static_cast<int>(dofs.size());
-  const int rows = ik.orientation && rotation ? 6 : 3;
+  // A goal with one axis along a direction (a palm facing down): the null space keeps that axis
+  // too (the angular rates across it), and a step counts only while the goal stays reached.
+  const bool axis = !(ik.orientation && rotation) && problem.goal.orientation == OrientationKind::axis;
+  const int rows = ik.orientation && rotation ? 6 : axis ? 5 : 3;
   VecX q = q_in;
   double d_here = discomfort(model, comfort, q);
   MatX J(6, model.num_dof());
@@ -438,7 +441,19 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
     if (g.cwiseAbs().maxCoeff() <= 0.0) break;
     forward_kinematics(model, kin, q);
     frame_jacobian(model, kin, frame, J);
+    Vec3 across1 = Vec3::Zero(), across2 = Vec3::Zero();  // unit, across the frame's axis
+    if (axis) {
+      const Vec3 a = (kin.frames[static_cast<size_t>(frame)].R * problem.goal.axis).normalized();
+      across1 = a.unitOrthogonal();
+      across2 = a.cross(across1);
+    }
     for (int c = 0; c < k; ++c) {
+      if (axis) {
+        Ja.col(c).head<3>() = J.col(dofs[c]).head<3>();
+        Ja(3, c) = ik.orientation_weight * across1.dot(J.col(dofs[c]).tail<3>());
+        Ja(4, c) = ik.orientation_weight * across2.dot(J.col(dofs[c]).tail<3>());
+        continue;
+      }
       Ja.col(c) = J.col(dofs[c]).head(rows);
       if (rows == 6) Ja.col(c).tail<3>() *= ik.orientation_weight;
     }
@@ -453,7 +468,8 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
       trial[dofs[c]] = std::clamp(q[dofs[c]] + alpha * nz[c] / big, model.lower_limits()[dofs[c]], model.upper_limits()[dofs[c]]);
     const IkResult r = solve_ik(model, kin, frame, problem.goal.target, trial, ik, rotation, &dofs);
     const double d_new = r.converged ? discomfort(model, comfort, r.q) : std::numeric_limits<double>::infinity();
-    if (r.converged && model.within_limits(r.q) && d_new < d_here) {
+    if (r.converged && model.within_limits(r.q) && d_new < d_here &&
+        (!axis || goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)) {
       q = r.q;
       d_here = d_new;
       if (trail) trail->push_back(q);
