@@ -346,7 +346,9 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
 // steps in as few straight joint-space moves as keep the goal reached (goal_error, the
 // orientation included, at 20 samples a move) and are collision-free: from the settle's
 // posture the farthest step one such move reaches (the last, else halfway there, ...), as far
-// as any. The postures appended, in order (none: nothing to gain, or no such move). For
+// as any. The joints the refinement left within half a degree of their comfortable angle end
+// exactly on it when IK over the others keeps the goal reached and the posture at most 1 % less
+// comfortable. The postures appended, in order (none: nothing to gain, or no such move). For
 // SooObjective::comfort runs (plan_scenario settles each reach).
 std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<VecX>& path,
                                  const std::vector<int>& dofs, int max_steps = 60);

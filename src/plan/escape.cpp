@@ -515,8 +515,36 @@ std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<V
   const Mat3* rotation = nullptr;
   const IkOptions ik = goal_ik_options(problem, 100, rotation);
   std::vector<VecX> trail;
-  comfort_refined(problem, kin, goal_frame(problem), from, dofs, ik, rotation, max_steps, &trail);
+  const int frame = goal_frame(problem);
+  comfort_refined(problem, kin, frame, from, dofs, ik, rotation, max_steps, &trail);
   if (trail.empty()) return out;
+  // The joints the refinement brought within half a degree of their comfortable angle end
+  // exactly there (the trunk upright, not 0.4 deg bent: RULA's published reading counts any
+  // side bend or twist), the others taking up the difference by IK, when the goal stays reached
+  // and the posture is at most 1 % less comfortable (the refinement's own optimum is a hair off
+  // those angles).
+  {
+    constexpr double kSnap = 0.5 * pi / 180.0;
+    const ComfortModel& c = problem.comfort;
+    VecX snapped = trail.back();
+    std::vector<int> free_dofs;
+    bool any = false;
+    for (int d : dofs) {
+      const bool near = std::abs(snapped[d] - c.neutral[d]) < kSnap && snapped[d] != c.neutral[d];
+      if (near) {
+        snapped[d] = c.neutral[d];
+        any = true;
+      } else if (snapped[d] != c.neutral[d]) {
+        free_dofs.push_back(d);
+      }
+    }
+    if (any && !free_dofs.empty()) {
+      const IkResult r = solve_ik(model, kin, frame, problem.goal.target, snapped, ik, rotation, &free_dofs);
+      if (r.converged && model.within_limits(r.q) && goal_error(problem, end_effector_frame(problem, kin, r.q)).reached &&
+          discomfort(model, c, r.q) <= 1.01 * discomfort(model, c, trail.back()))
+        trail.push_back(r.q);
+    }
+  }
   CollisionData data(*problem.world);
   // A move is kept when it is free and the goal stays reached along it (20 samples: the end
   // effector drifts from the target by a smooth curve between two postures on it).
