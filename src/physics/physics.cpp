@@ -143,9 +143,6 @@ bool geom_world_box(const mjModel* m, const mjData* d, int g, mjtNum lo[3], mjtN
       for (int i = 0; i < 3; ++i) ext[i] = std::abs(R[3 * i + 2]) * s[1] + s[0];
       break;
     case mjGEOM_BOX:
-      for (int i = 0; i < 3; ++i)
-        ext[i] = std::abs(R[3 * i]) * s[0] + std::abs(R[3 * i + 1]) * s[1] + std::abs(R[3 * i + 2]) * s[2];
-      break;
     case mjGEOM_ELLIPSOID:  // within the box of its bounding box
       for (int i = 0; i < 3; ++i)
         ext[i] = std::abs(R[3 * i]) * s[0] + std::abs(R[3 * i + 1]) * s[1] + std::abs(R[3 * i + 2]) * s[2];

@@ -509,9 +509,7 @@ std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<V
   KinematicData kin(model);
   const VecX& from = path.back();
   if (!goal_error(problem, end_effector_frame(problem, kin, from)).reached) return out;
-  std::vector<int> dofs = dofs_in;
-  if (dofs.empty())
-    for (int d = 0; d < model.num_dof(); ++d) dofs.push_back(d);
+  const std::vector<int> dofs = active_joints(dofs_in, model.num_dof());
   const Mat3* rotation = nullptr;
   const IkOptions ik = goal_ik_options(problem, 100, rotation);
   std::vector<VecX> trail;
