@@ -56,7 +56,11 @@ find_package(pagmo REQUIRED)        # NSGA-II for the design studies (studies la
 
 option(MANIKIN_TSAN "Build with ThreadSanitizer (make tsan)" OFF)
 if(MANIKIN_TSAN)
-  add_compile_options(-fsanitize=thread -g)
+  # -Wno-tsan: GCC warns that ThreadSanitizer does not model the
+  # atomic_thread_fence in boost.asio's std_fenced_block (system headers the
+  # studio server includes); the race check itself is unaffected, and the
+  # tests that run under it report nothing.
+  add_compile_options(-fsanitize=thread -g -Wno-tsan)
   add_link_options(-fsanitize=thread)
   add_compile_definitions(MANIKIN_TSAN)
 endif()
@@ -169,18 +173,26 @@ target_link_libraries(manikin_optimise_cli PRIVATE manikin_optimise)
 target_compile_definitions(manikin_optimise_cli PRIVATE MANIKIN_OPTIMISE=1)
 add_dependencies(manikin_cli manikin_cad_reader manikin_optimise_cli)
 # MPI (Open MPI from Debian): `mpirun -n N manikin study FILE` shares a study across ranks
-# (apps/manikin/study_mpi.cpp). Without it a study runs threaded on one machine.
+# (apps/manikin/study_mpi.cpp) through the module manikin-mpi.so beside the programs, which
+# only that loads (apps/manikin/mpi_transport.hpp says why). Without it a study runs threaded
+# on one machine.
 find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_library(manikin_mpi MODULE ${CMAKE_SOURCE_DIR}/apps/manikin/mpi/transport.cpp)
+  set_target_properties(manikin_mpi PROPERTIES OUTPUT_NAME manikin-mpi PREFIX "" SUFFIX ".so"
+                                               LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  target_compile_options(manikin_mpi PRIVATE ${MANIKIN_WARNINGS})
+  target_link_libraries(manikin_mpi PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(manikin_cli_common PRIVATE MANIKIN_MPI_MODULE_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(manikin_cli manikin_mpi)
+  add_dependencies(manikin_optimise_cli manikin_mpi)
+endif()
 foreach(t manikin_cli_common manikin_cli manikin_optimise_cli)
   target_compile_options(${t} PRIVATE ${MANIKIN_WARNINGS})
   target_link_libraries(${t} PRIVATE manikin_studio manikin_studies CLI11::CLI11)
   target_compile_definitions(${t} PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}" MANIKIN_STUDIO_ASSETS="${MANIKIN_WEB_OUT}")
   if(TARGET studio_web)
     add_dependencies(${t} studio_web)
-  endif()
-  if(MPI_CXX_FOUND)
-    target_link_libraries(${t} PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(${t} PRIVATE MANIKIN_HAVE_MPI=1)
   endif()
 endforeach()
 target_link_libraries(manikin_cli PRIVATE manikin_cli_common)

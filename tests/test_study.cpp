@@ -58,13 +58,14 @@ std::string study_text(const std::string& values, const std::string& members) {
 }
 
 // Starts a program with its output thrown away.
-pid_t spawn(std::vector<std::string> args) {
+// The program's standard output goes to `out` (or nowhere), its errors nowhere.
+pid_t spawn(std::vector<std::string> args, const std::string& out = "/dev/null") {
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
   EXPECT_EQ(posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0) << args[0];
@@ -408,8 +409,13 @@ TEST(StudyRun, UnderMpiWithTwoAndThreeRanksTheDatabaseIsTheThreadedRuns) {
     args.insert(args.end(), {"-x", "ASAN_OPTIONS=detect_leaks=0"});
 #endif
     args.insert(args.end(), {MANIKIN_CLI, "study", file, "--out", out, "--threads", "1", "--pictures", "0"});
-    const pid_t pid = spawn(args);
+    const std::string said = out + ".txt";
+    const pid_t pid = spawn(args, said);
     ASSERT_EQ(exit_status(pid), 0) << "mpirun failed";
+    // Shared across the ranks (through manikin-mpi.so), not run whole by each of them.
+    std::stringstream text;
+    text << std::ifstream(said).rdbuf();
+    EXPECT_NE(text.str().find("shared across " + std::to_string(ranks) + " MPI ranks"), std::string::npos) << text.str();
     expect_same_rows(read_study_rows(out + "/study.sqlite"), reference);
     EXPECT_TRUE(fs::exists(out + "/report.html"));
   }

@@ -482,11 +482,15 @@ int run_evaluate(const EvaluateArgs& a) {
         else html = evaluation_report_html(e);
       },
       a.threads);
-  if (!write_outputs(folder, {{"evaluation.json", json_text}, {"report.html", html}})) return 1;
+  // Moved, not copied: the texts are megabytes, and fresh memory is what costs here.
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back("evaluation.json", std::move(json_text));
+  files.emplace_back("report.html", std::move(html));
+  if (!write_outputs(folder, files)) return 1;
   // 0: every member reached every task; 3: someone did not (the verdicts say who and why).
   const int status = all_reached(e) ? 0 : 3;
   if (a.json) {
-    std::cout << json_text;
+    std::cout << files.front().second;
     return status;
   }
   const std::string where = shown(dir);

@@ -1,6 +1,7 @@
-// A design study shared across MPI ranks (study_mpi.hpp). Open MPI from Debian; built when
-// CMake finds MPI (MANIKIN_HAVE_MPI), otherwise mpi_available() is false and the study runs
-// threaded on one machine.
+// A design study shared across MPI ranks (study_mpi.hpp). Open MPI from Debian, through the
+// module manikin-mpi.so (mpi_transport.hpp says why a module), built when CMake finds MPI and
+// loaded only here; without it mpi_available() is false and the study runs threaded on one
+// machine.
 //
 // The protocol, all on MPI_COMM_WORLD, only the main thread of each rank calling MPI
 // (MPI_THREAD_FUNNELED): rank 0 opens the database (a resume checks it), lists the units not
@@ -12,21 +13,24 @@
 // then reports it and aborts the job (whatever was committed stays, and --resume goes on).
 #include "study_mpi.hpp"
 
+#include "mpi_transport.hpp"
+
 #include "manikin/study.hpp"
 
-#include <cstdlib>
-
-#ifdef MANIKIN_HAVE_MPI
-#include <mpi.h>
+#include <dlfcn.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <condition_variable>
-#include <memory>
+#include <cstdlib>
 #include <deque>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
-#endif
+#include <vector>
 
 namespace manikin {
 
@@ -37,17 +41,45 @@ bool mpi_launched() {
   return false;
 }
 
-#ifndef MANIKIN_HAVE_MPI
+namespace {
 
-bool mpi_available() { return false; }
-
-MpiStudyResult run_design_study_mpi(const DesignStudy&, const std::string&, const StudyRunOptions&) {
-  throw InputError("this manikin was built without MPI: install libopenmpi-dev and rebuild");
+// manikin-mpi.so beside this program (or in the build's bin folder); "" when it is not there.
+std::string find_mpi_module() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> folders;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) folders.push_back(self.parent_path());
+#ifdef MANIKIN_MPI_MODULE_DIR
+  folders.emplace_back(MANIKIN_MPI_MODULE_DIR);
+#endif
+  for (const fs::path& f : folders) {
+    const fs::path p = f / kMpiModuleName;
+    if (::access(p.c_str(), R_OK) == 0) return p.string();
+  }
+  return "";
 }
 
-#else
+// Joins the MPI job through the module. RTLD_GLOBAL: Open MPI's own components, which it
+// loads in MPI_Init, take their symbols from libmpi and libopen-pal.
+std::unique_ptr<MpiTransport> join_mpi_job() {
+  const std::string path = find_mpi_module();
+  if (path.empty())
+    throw InputError(std::string("this manikin has no MPI: ") + kMpiModuleName +
+                     " is not beside it (install libopenmpi-dev and rebuild)");
+  void* module = ::dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);  // never closed: MPI starts once
+  if (!module) throw std::runtime_error("cannot load " + path + ": " + ::dlerror());
+  const auto make = reinterpret_cast<MpiTransportFactory>(::dlsym(module, kMpiTransportFactory));
+  if (!make) throw std::runtime_error(path + " has no " + kMpiTransportFactory);
+  return std::unique_ptr<MpiTransport>(make());
+}
 
-bool mpi_available() { return true; }
+}  // namespace
+
+bool mpi_available() {
+  static const bool found = !find_mpi_module().empty();
+  return found;
+}
 
 namespace {
 
@@ -70,44 +102,28 @@ StudyUnitResult decode(const std::string& text) {
   return f;
 }
 
-void send_text(const std::string& text, int tag) {
-  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
-}
-
-std::string receive_text(const MPI_Status& probed) {
-  int n = 0;
-  MPI_Get_count(&probed, MPI_CHAR, &n);
-  std::string text(static_cast<size_t>(n), '\0');
-  MPI_Recv(text.data(), n, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-  return text;
-}
-
 // Broadcast from rank 0: a list of numbers, or (count -1) an error text.
-void broadcast_list(std::vector<int>& list, std::string& error, int rank) {
-  int n = rank == 0 ? (error.empty() ? static_cast<int>(list.size()) : -1) : 0;
-  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+void broadcast_list(MpiTransport& mpi, std::vector<int>& list, std::string& error) {
+  int n = mpi.rank() == 0 ? (error.empty() ? static_cast<int>(list.size()) : -1) : 0;
+  mpi.broadcast(&n, 1);
   if (n < 0) {
     int len = static_cast<int>(error.size());
-    MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    mpi.broadcast(&len, 1);
     error.resize(static_cast<size_t>(len));
-    MPI_Bcast(error.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
+    mpi.broadcast(error.data(), len);
     return;
   }
   list.resize(static_cast<size_t>(n));
-  if (n > 0) MPI_Bcast(list.data(), n, MPI_INT, 0, MPI_COMM_WORLD);
+  if (n > 0) mpi.broadcast(list.data(), n);
 }
 
 }  // namespace
 
 MpiStudyResult run_design_study_mpi(const DesignStudy& study, const std::string& out_dir, const StudyRunOptions& options) {
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
-  struct Finalize {
-    ~Finalize() { MPI_Finalize(); }
-  } finalize;
+  const std::unique_ptr<MpiTransport> mpi = join_mpi_job();  // MPI_Finalize when it goes
   MpiStudyResult res;
-  MPI_Comm_rank(MPI_COMM_WORLD, &res.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &res.ranks);
+  res.rank = mpi->rank();
+  res.ranks = mpi->ranks();
   const auto t0 = std::chrono::steady_clock::now();
 
   const std::vector<std::vector<std::string>> points = design_points(study);
@@ -127,7 +143,7 @@ MpiStudyResult run_design_study_mpi(const DesignStudy& study, const std::string&
       error = e.what();
     }
   }
-  broadcast_list(pending, error, res.rank);
+  broadcast_list(*mpi, pending, error);
   if (!error.empty()) {
     if (res.rank == 0) throw InputError(error);
     return res;  // rank 0 reports it
@@ -187,18 +203,18 @@ MpiStudyResult run_design_study_mpi(const DesignStudy& study, const std::string&
       StudyUnitResult f;
       bool finished = false;
       std::string failed;
-      if (next(f, finished, failed, std::chrono::milliseconds(200))) send_text(encode(f), kUnit);
+      if (next(f, finished, failed, std::chrono::milliseconds(200))) mpi->send_to_root(encode(f), kUnit);
       if (!failed.empty()) {
-        send_text("rank " + std::to_string(res.rank) + ": " + failed, kError);
+        mpi->send_to_root("rank " + std::to_string(res.rank) + ": " + failed, kError);
         break;
       }
       if (finished) {
-        send_text("", kDone);
+        mpi->send_to_root("", kDone);
         break;
       }
     }
     worker.join();
-    MPI_Barrier(MPI_COMM_WORLD);
+    mpi->barrier();
     return res;
   }
 
@@ -215,14 +231,12 @@ MpiStudyResult run_design_study_mpi(const DesignStudy& study, const std::string&
   std::string failed;
   while (others > 0 || !mine_finished) {
     bool idle = true;
-    int flag = 0;
-    MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-    if (flag) {
+    std::string text;
+    int tag = 0;
+    if (mpi->poll(text, tag)) {
       idle = false;
-      const std::string text = receive_text(st);
-      if (st.MPI_TAG == kUnit) commit(decode(text));
-      else if (st.MPI_TAG == kDone) --others;
+      if (tag == kUnit) commit(decode(text));
+      else if (tag == kDone) --others;
       else {
         failed = text;
         break;
@@ -242,14 +256,12 @@ MpiStudyResult run_design_study_mpi(const DesignStudy& study, const std::string&
   }
   if (!failed.empty()) {
     std::cerr << "manikin study: " << failed << " (the units committed so far stay; --resume goes on)\n";
-    MPI_Abort(MPI_COMM_WORLD, 2);
+    mpi->abort(2);
   }
   worker.join();
-  MPI_Barrier(MPI_COMM_WORLD);
+  mpi->barrier();
   res.summary.elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
-
-#endif
 
 }  // namespace manikin

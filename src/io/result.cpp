@@ -205,6 +205,10 @@ class Layout {
       }
     }
     const std::string pad(static_cast<size_t>(indent) + 2, ' ');
+    if (all_numbers(j)) {
+      numbers(j, pad, indent);
+      return;
+    }
     out_ += j.is_array() ? "[\n" : "{\n";
     bool first = true;
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -223,6 +227,42 @@ class Layout {
   }
 
  private:
+  static bool all_numbers(const nlohmann::json& j) {
+    if (!j.is_array()) return false;
+    for (const nlohmann::json& v : j)
+      if (!v.is_number()) return false;
+    return true;
+  }
+
+  // A long array of numbers (a time series), as many to a line as fit in kLine: one number a
+  // line made evaluation.json 60 % indentation.
+  void numbers(const nlohmann::json& j, const std::string& pad, int indent) {
+    out_ += "[\n";
+    out_ += pad;
+    size_t line = pad.size();
+    bool first = true;
+    for (const nlohmann::json& v : j) {
+      scratch_.clear();
+      to_scratch_.dump(v, false, false, 0);
+      if (!first) {
+        if (line + 2 + scratch_.size() > kLine) {
+          out_ += ",\n";
+          out_ += pad;
+          line = pad.size();
+        } else {
+          out_ += ", ";
+          line += 2;
+        }
+      }
+      first = false;
+      out_ += scratch_;
+      line += scratch_.size();
+    }
+    out_ += '\n';
+    out_.append(static_cast<size_t>(indent), ' ');
+    out_ += ']';
+  }
+
   // j.dump() appended to scratch_, given up (false) as soon as scratch_ is longer than room.
   bool compact(const nlohmann::json& j, size_t room) {
     if (!j.is_array() && !j.is_object()) {
