@@ -274,11 +274,41 @@ void subtract_hand_load(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjDat
   if (force_out) *force_out = F;
 }
 
-// Inverse dynamics into d (m_inv) at (q, qd, qdd), the load subtracted; F returns the load's force.
+// mj_inverse (MuJoCo 2.2) on the constraint-free model without what qfrc_inverse does not read:
+// the composite inertias and the mass matrix's factor (mj_crb, mj_factorM), the bias forces
+// (mj_rne without the acceleration) and the cameras and lights. The rest is mj_inverseSkip's
+// own sequence of calls, so qfrc_inverse (and every quantity a load's force reads: the frames,
+// the centres of mass, the velocities) is the same, bit for bit. About a third of the time.
+void inverse_without_mass_matrix(const mjModel* m, mjData* d) {
+  if (m->ntendon > 0) {  // make_mjcf writes none; their velocities would need MuJoCo's sparse product
+    mj_inverse(m, d);
+    return;
+  }
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_tendon(m, d);
+  mj_transmission(m, d);
+  mj_collision(m, d);       // none: the model has no constraints (it clears ncon)
+  mj_makeConstraint(m, d);  // nor constraint rows (it clears nefc)
+  mj_sensorPos(m, d);
+  mju_mulMatVec(d->actuator_velocity, d->actuator_moment, d->qvel, m->nu, m->nv);
+  mj_comVel(m, d);
+  mj_passive(m, d);
+  mj_sensorVel(m, d);
+  mj_invConstraint(m, d);
+  mj_rne(m, d, 1, d->qfrc_inverse);
+  mj_sensorAcc(m, d);
+  for (int i = 0; i < m->nv; i++)
+    d->qfrc_inverse[i] += m->dof_armature[i] * d->qacc[i] - d->qfrc_passive[i] - d->qfrc_constraint[i];
+}
+
+// Inverse dynamics into d (m_inv) at (q, qd, qdd), the load subtracted; F returns the load's
+// force. With mass_matrix, d's qM holds the mass matrix too (mj_inverse itself).
 VecX inverse_into(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjData* d, const VecX& q, const VecX& qd,
-                  const VecX& qdd, const HandLoad& load, Vec3* force_out = nullptr) {
+                  const VecX& qdd, const HandLoad& load, Vec3* force_out = nullptr, bool mass_matrix = false) {
   set_state(M, d, q, &qd, &qdd);
-  mj_inverse(M.m_inv, d);
+  if (mass_matrix) mj_inverse(M.m_inv, d);
+  else inverse_without_mass_matrix(M.m_inv, d);
   const int n = static_cast<int>(M.dof_qvel.size());
   VecX tau(n);
   for (int k = 0; k < n; ++k) tau[k] = d->qfrc_inverse[M.dof_qvel[static_cast<size_t>(k)]];
@@ -528,7 +558,7 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
         ref_load.mass = 0.0;
         ref_load.force = F;
       }
-      tau = inverse_into(M, D, s, q_ref, qd_ref, qdd_ref, ref_load);
+      tau = inverse_into(M, D, s, q_ref, qd_ref, qdd_ref, ref_load, nullptr, true);  // and M's diagonal
       for (int k = 0; k < n; ++k) {
         const int c = M.dof_qvel[static_cast<size_t>(k)];
         tau[k] += s->qM[M.m_inv->dof_Madr[c]] * (kp * e[k] + kd * ed[k]);
