@@ -25,7 +25,10 @@ file(GLOB MANIKIN_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 # NO_EXTRAS: no link-time optimisation (the layers it links are not LTO objects; GCC's LTO link
 # only took longer and warned).
 pybind11_add_module(_manikin NO_EXTRAS ${MANIKIN_PY_SOURCES})
-target_compile_options(_manikin PRIVATE ${MANIKIN_WARNINGS})
+# -Wno-maybe-uninitialized: GCC 12 warns inside pybind11's Eigen type caster (its `value =
+# Type(...)` move of a fixed-size matrix, pybind11/eigen/matrix.h), a false positive that the
+# warning's own location shows is in the system headers.
+target_compile_options(_manikin PRIVATE ${MANIKIN_WARNINGS} -Wno-maybe-uninitialized)
 target_link_libraries(_manikin PRIVATE manikin)
 target_compile_definitions(_manikin PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(_manikin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MANIKIN_PY_OUT})

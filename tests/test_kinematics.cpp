@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace manikin;
@@ -97,6 +98,33 @@ TEST(Kinematics, RandomChainsAndTreesMatchElementaryProduct) {
       EXPECT_LT((data.frames[j].p - ref[j].translation()).norm(), 1e-12) << "trial " << trial << " frame " << j;
       EXPECT_LT((data.frames[j].R - ref[j].linear()).norm(), 1e-12) << "trial " << trial << " frame " << j;
     }
+  }
+}
+
+// frame_pose computes one frame's path alone, with forward_kinematics's own operations: every
+// frame of random chains and trees comes out with the same bits, and a forward_kinematics after
+// it (on the data whose other frames it left stale) is still the whole computation's.
+TEST(Kinematics, OneFramesPoseHasTheBitsOfTheWholeComputation) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> qd(-3, 3);
+  const auto same = [](const Frame& a, const Frame& b) {
+    return std::memcmp(a.p.data(), b.p.data(), sizeof(double) * 3) == 0 &&
+           std::memcmp(a.R.data(), b.R.data(), sizeof(double) * 9) == 0;
+  };
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 1 + trial % 28;
+    const KinematicModel m = random_tree(rng, n, trial % 2 == 1);
+    VecX q(m.num_dof()), q2(m.num_dof());
+    for (int k = 0; k < q.size(); ++k) q[k] = qd(rng), q2[k] = qd(rng);
+    KinematicData full(m), one(m);
+    forward_kinematics(m, full, q);
+    forward_kinematics(m, one, q2);  // then one frame at q: the others stay at q2
+    for (int j = 0; j < n; ++j)
+      EXPECT_TRUE(same(frame_pose(m, one, q, j), full.frames[j])) << "trial " << trial << " frame " << j;
+    forward_kinematics(m, one, q2);
+    KinematicData fresh(m);
+    forward_kinematics(m, fresh, q2);
+    for (int j = 0; j < n; ++j) EXPECT_TRUE(same(one.frames[j], fresh.frames[j])) << "trial " << trial << " frame " << j;
   }
 }
 

@@ -112,6 +112,12 @@ struct KinematicData {
 // those only.
 void forward_kinematics(const KinematicModel& model, KinematicData& data, const VecX& q);
 
+// The world pose of `frame` alone at posture q: only the frames on its path from the base are
+// computed, by the very operations of forward_kinematics (the same bits). data's other frames
+// are left stale, so its next forward_kinematics computes every frame. For a loop that needs
+// one frame (the replay's hand), a third of the work on the manikin.
+const Frame& frame_pose(const KinematicModel& model, KinematicData& data, const VecX& q, int frame);
+
 // Geometric Jacobian (6 x num_dof: linear velocity rows 0-2, angular 3-5, world axes) of the
 // point `point_in_frame` fixed in `frame`, from the frames of the last forward_kinematics.
 void frame_jacobian(const KinematicModel& model, const KinematicData& data, int frame,

@@ -236,6 +236,8 @@ struct ReplayOptions {
   HandLoad load;
   double hold = 0.0;               // s simulated after the end, holding the last posture
   bool record = true;              // keep q and the torques at every step
+  bool link_bounds = true;         // the box each link swept (ReplayResult::link_bounds); without,
+                                   // only the hand's frames are computed at each step
 };
 
 // A contact between two geoms during the replay, one record per pair.
@@ -259,7 +261,8 @@ struct ReplayResult {
   // MuJoCo's warnings (e.g. "bad qacc: simulation reset") by name, empty when none.
   std::vector<std::string> warnings;
   // The box each link's shape (Robot::links, in order) swept over the replayed motion: the
-  // states the controller read, by our forward kinematics.
+  // states the controller read, by our forward kinematics (empty boxes without
+  // ReplayOptions::link_bounds).
   std::vector<Eigen::AlignedBox3d> link_bounds;
   std::vector<double> time;        // with `record`: every step, the state (q, qd) the
   std::vector<VecX> q, qd, torque; // controller read and the torques it applied

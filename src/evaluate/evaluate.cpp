@@ -225,14 +225,16 @@ std::vector<VecX> joint_torques(const PhysicsModel& phys, PhysicsData& pdata, co
 }
 
 // The physical replay of each motion (the following hold simulated too): the largest tracking
-// errors over the motions, every contact and MuJoCo warning.
+// errors over the motions, every contact and MuJoCo warning, and (with link_bounds) the box
+// each link swept.
 ReplayResult replay_motions(const Scenario& s, const PhysicsModel& phys, PhysicsData& pdata,
-                            const std::vector<TaskMotion>& motions) {
+                            const std::vector<TaskMotion>& motions, bool link_bounds) {
   ReplayResult summary;
   for (size_t m = 0; m < motions.size(); ++m) {
     ReplayOptions ro;
     ro.load = motions[m].load;
     ro.record = false;
+    ro.link_bounds = link_bounds;
     const int next = motions[m].task + 1;
     if (next < static_cast<int>(s.tasks.size()) && s.tasks[static_cast<size_t>(next)].kind == Task::Kind::hold)
       ro.hold = std::min(2.0, s.tasks[static_cast<size_t>(next)].duration);
@@ -613,12 +615,13 @@ MemberReport evaluate_member(const Scenario& s, const std::string& label, const 
         r.torque = joint_torques(*phys, *pdata, r.timeline);
         stage("torques");
         if (s.evaluation.replay) {
-          r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+          // The boxes the links swept only where the replay must show it stayed near the plan.
+          r.replay_summary = replay_motions(s, *phys, *pdata, motions, near_only);
           if (near_only && !stayed_within(r.replay_summary.link_bounds, grown(planned, kReplayStay))) {
             // The replay strayed from the plan (a contact pushed it away): again, with every piece.
             phys = std::make_unique<PhysicsModel>(s.robot, s.scene);
             pdata = std::make_unique<PhysicsData>(*phys);
-            r.replay_summary = replay_motions(s, *phys, *pdata, motions);
+            r.replay_summary = replay_motions(s, *phys, *pdata, motions, false);
           }
         }
         stage("replay");

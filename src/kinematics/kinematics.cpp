@@ -1,6 +1,8 @@
 #include "manikin/kinematics.hpp"
 
 #include <atomic>
+#include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -189,6 +191,34 @@ void forward_kinematics(const KinematicModel& model, KinematicData& data, const 
   data.last_model = model.id();
   if (static_cast<int>(data.dirty.size()) != n) data.dirty.assign(static_cast<size_t>(n), 1);
   if (static_cast<int>(data.recompute.size()) != n) data.recompute.assign(static_cast<size_t>(n), 0);
+}
+
+const Frame& frame_pose(const KinematicModel& model, KinematicData& data, const VecX& q, int frame) {
+  const auto& rows = model.rows();
+  const int n = static_cast<int>(rows.size());
+  assert(frame >= 0 && frame < n && q.size() == model.num_dof());
+  if (static_cast<int>(data.recompute.size()) != n) data.recompute.assign(static_cast<size_t>(n), 0);
+  if (static_cast<int>(data.frames.size()) != n) data.frames.resize(static_cast<size_t>(n));
+  if (data.cos_theta.size() != n) data.cos_theta.resize(n);
+  if (data.sin_theta.size() != n) data.sin_theta.resize(n);
+  // The path, base first (an antecedent comes before its frame).
+  int m = 0;
+  for (int f = frame; f >= 0; f = rows[f].antecedent) data.recompute[static_cast<size_t>(m++)] = f;
+  std::reverse(data.recompute.begin(), data.recompute.begin() + m);
+  double* th = data.cos_theta.data();
+  for (int t = 0; t < m; ++t) {
+    const auto& row = rows[data.recompute[static_cast<size_t>(t)]];
+    th[t] = row.theta + (row.type == JointType::revolute ? q[row.dof] : 0.0);
+  }
+  sincos_batch(th, data.sin_theta.data(), th, m);  // element by element: the bits of the whole batch
+  const Frame& base = model.base_frame();
+  for (int t = 0; t < m; ++t) {
+    const int j = data.recompute[static_cast<size_t>(t)];
+    const auto& row = rows[j];
+    compose_frame(row, row.antecedent < 0 ? base : data.frames[row.antecedent], th[t], data.sin_theta[t], q, data.frames[j]);
+  }
+  data.last_model = 0;  // the other frames are stale
+  return data.frames[frame];
 }
 
 void frame_jacobian(const KinematicModel& model, const KinematicData& data, int frame,

@@ -521,13 +521,18 @@ ReplayResult replay(const PhysicsModel& model, PhysicsData& data, const TimedTra
     r.max_joint_error = std::max(r.max_joint_error, e.cwiseAbs().maxCoeff());
     sum_e2 += e.squaredNorm();
     if (step == 0 || q_ref != last_q_ref) {  // unchanged while the hold keeps the last posture
-      forward_kinematics(km, D.kin, q_ref);
-      hand_ref = D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point);
+      hand_ref = frame_pose(km, D.kin, q_ref, hand).apply(options.load.point);
       last_q_ref = q_ref;
     }
-    forward_kinematics(km, D.kin, q);
-    grow_link_bounds(M.robot, D.kin, r.link_bounds);
-    const double he = (D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point) - hand_ref).norm();
+    Vec3 hand_at;
+    if (options.link_bounds) {
+      forward_kinematics(km, D.kin, q);
+      grow_link_bounds(M.robot, D.kin, r.link_bounds);
+      hand_at = D.kin.frames[static_cast<size_t>(hand)].apply(options.load.point);
+    } else {
+      hand_at = frame_pose(km, D.kin, q, hand).apply(options.load.point);
+    }
+    const double he = (hand_at - hand_ref).norm();
     r.max_hand_error = std::max(r.max_hand_error, he);
     sum_h2 += he * he;
     ++r.steps;
