@@ -15,6 +15,7 @@ nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::js
 
 nlohmann::json vec_json(const VecX& v) {
   nlohmann::json a = nlohmann::json::array();
+  a.get_ref<nlohmann::json::array_t&>().reserve(static_cast<size_t>(v.size()));
   for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
   return a;
 }
@@ -81,6 +82,7 @@ std::vector<std::pair<double, std::string>> task_bands(const MemberReport& m) {
 template <class Frame, class Get>
 nlohmann::json column(const std::vector<Frame>& frames, Get get) {
   nlohmann::json a = nlohmann::json::array();
+  a.get_ref<nlohmann::json::array_t&>().reserve(frames.size());
   for (const Frame& f : frames) a.push_back(get(f));
   return a;
 }
@@ -108,7 +110,7 @@ nlohmann::json angle_columns(const std::vector<Frame>& f) {
     a["forearm_rotation_deg"] = column(f, [&](const Frame& x) { return arm(x).forearm_rotation_deg; });
     a["wrist_flexion_deg"] = column(f, [&](const Frame& x) { return arm(x).wrist_flexion_deg; });
     a["wrist_deviation_deg"] = column(f, [&](const Frame& x) { return arm(x).wrist_deviation_deg; });
-    j[right ? "right" : "left"] = a;
+    j[right ? "right" : "left"] = std::move(a);
   }
   return j;
 }
@@ -144,7 +146,7 @@ nlohmann::json rula_json(const RulaProfile& p) {
     sj["B"] = column(f, [&](const RulaAssessment& x) { return sc(x).table_b; });
     sj["D"] = column(f, [&](const RulaAssessment& x) { return sc(x).score_d; });
     sj["grand"] = column(f, [&](const RulaAssessment& x) { return sc(x).grand; });
-    j["scores"][right ? "right" : "left"] = sj;
+    j["scores"][right ? "right" : "left"] = std::move(sj);
   }
   j["angles"] = angle_columns(f);
   return j;
@@ -179,7 +181,7 @@ nlohmann::json reba_json(const RebaProfile& p) {
     sj["C"] = column(f, [&](const RebaAssessment& x) { return sc(x).table_c; });
     sj["activity"] = column(f, [&](const RebaAssessment& x) { return sc(x).activity; });
     sj["reba"] = column(f, [&](const RebaAssessment& x) { return sc(x).reba; });
-    j["scores"][right ? "right" : "left"] = sj;
+    j["scores"][right ? "right" : "left"] = std::move(sj);
   }
   j["angles"] = angle_columns(f);
   return j;
@@ -257,24 +259,24 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
         sols.push_back({{"strategy", s.strategy}, {"status", to_string(s.status)}, {"collision_free", s.collision_free},
                         {"final_distance", s.final_distance}, {"path_length", s.path_length},
                         {"cluster", s.cluster >= 0 ? nlohmann::json(s.cluster) : nlohmann::json(nullptr)}});
-      acc["strategies"] = sols;
+      acc["strategies"] = std::move(sols);
       nlohmann::json pop = nlohmann::json::array();
       for (const MemberAccess& a : t.access.members)
         pop.push_back({{"member", a.member}, {"stature", a.stature}, {"reached", a.reached}, {"planner", a.planner},
                        {"final_distance", a.final_distance}, {"verdict", to_string(a.verdict.kind)},
                        {"reason", a.verdict.reason}});
-      acc["population"] = pop;
+      acc["population"] = std::move(pop);
       acc["population_share"] = t.access.members.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.access.population_share);
-      tj["accessibility"] = acc;
-      tasks.push_back(tj);
+      tj["accessibility"] = std::move(acc);
+      tasks.push_back(std::move(tj));
     }
-    mj["tasks"] = tasks;
+    mj["tasks"] = std::move(tasks);
     // Profiles over time.
     mj["time"] = m.timeline.time;
     mj["joints"] = m.joints;
     nlohmann::json torque = nlohmann::json::array();
     for (const VecX& t : m.torque) torque.push_back(vec_json(t));
-    mj["torque"] = torque;
+    mj["torque"] = std::move(torque);
     nlohmann::json ch = nlohmann::json::array();
     for (size_t c = 0; c < m.channels.size(); ++c) {
       const ChannelReport& r = m.channels[c];
@@ -283,9 +285,9 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
                            {"endurance", finite_or_null(r.endurance)},
                            {"endurance_at_peak", finite_or_null(r.endurance_at_peak)}};
       if (c < m.fatigue.channels.size()) cj["capacity"] = m.fatigue.channels[c].capacity;
-      ch.push_back(cj);
+      ch.push_back(std::move(cj));
     }
-    mj["fatigue"] = {{"channels", ch},
+    mj["fatigue"] = {{"channels", std::move(ch)},
                      {"complete", m.missing_mvc.empty()},
                      {"missing_mvc", m.missing_mvc},
                      {"remaining_force_percent", m.fatigue.remaining_force},
@@ -306,11 +308,11 @@ nlohmann::json evaluation_to_json(const Evaluation& e) {
                     {"rms_joint_error", m.replay_summary.rms_joint_error},
                     {"max_hand_error", m.replay_summary.max_hand_error},
                     {"rms_hand_error", m.replay_summary.rms_hand_error},
-                    {"contacts", contacts},
+                    {"contacts", std::move(contacts)},
                     {"warnings", m.replay_summary.warnings}};
-    members.push_back(mj);
+    members.push_back(std::move(mj));
   }
-  j["members"] = members;
+  j["members"] = std::move(members);
   return j;
 }
 
