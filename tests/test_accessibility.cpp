@@ -1,6 +1,7 @@
 // Accessibility: distinct solutions (N) and the share of a population that reaches.
 #include "manikin/scenario_file.hpp"
 #include "manikin/accessibility.hpp"
+#include "manikin/study.hpp"
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,42 @@ TEST(Accessibility, RepeatedStrategiesAreOneSolution) {
   EXPECT_EQ(a.solutions[0].cluster, 0);
   EXPECT_EQ(a.solutions[1].cluster, 0);
   EXPECT_GT(a.solutions[0].path_length, 0.1);
+}
+
+// Where plain SOO at the scenario's step never stalls (the P5 woman's mouse), each soo-auto
+// seed takes that run's result rather than repeating it: the outcomes are those of a soo-auto
+// run of the task itself, computed here, and of the plain run.
+TEST(Accessibility, SooAutoWithoutAStallIsThePlainRunsResult) {
+  const Scenario s = example("office/mouse-female-p5.yaml");
+  AccessibilityOptions o;
+  o.step_factors = {1.0, 0.5};
+  o.escape_seeds = 2;
+  o.rrt_seeds = 0;
+  o.add_torso = false;
+  const AccessibilityResult a = evaluate_accessibility(s, 0, VecX(), o);
+  ASSERT_EQ(a.solutions.size(), 4u);
+  Scenario one = s;
+  one.tasks = {s.tasks.front()};
+  const CollisionModel world(one.robot, one.scene, one.collision);
+  RunOptions ro;
+  ro.planner = "soo";
+  ro.diagnose = false;
+  const PlanResult plain = plan_scenario(one, world, ro);
+  ASSERT_TRUE(plain.stalls.empty()) << "the example's plain SOO now stalls: pick another";
+  ro.planner = "soo-auto";
+  const PlanResult autorun = plan_scenario(one, world, ro);
+  ASSERT_EQ(autorun.status, PlanStatus::reached);
+  for (const size_t k : {2u, 3u}) {
+    const AccessSolution& sol = a.solutions[k];
+    SCOPED_TRACE(sol.strategy);
+    EXPECT_EQ(sol.strategy.rfind("soo-auto seed", 0), 0u);
+    EXPECT_EQ(sol.status, autorun.status);
+    EXPECT_EQ(sol.collision_free, autorun.collision_free);
+    EXPECT_EQ(sol.final_distance, autorun.final_distance);  // the same bits
+    EXPECT_EQ(sol.final_distance, a.solutions[0].final_distance);
+    EXPECT_EQ(sol.path_length, a.solutions[0].path_length);
+    EXPECT_EQ(sol.cluster, a.solutions[0].cluster);
+  }
 }
 
 TEST(Accessibility, TheHousingIsReachedOnlyWithHelp) {

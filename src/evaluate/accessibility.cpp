@@ -76,6 +76,7 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
       std::string label;
       Scenario scenario;
       std::string planner;
+      int plain = -1;  // soo-auto: the job of plain SOO at the scenario's step on the same joints
       bool ran = false;
       PlanResult result;
     };
@@ -84,42 +85,63 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
       const std::string joints = " [" + joint_set_label(model, set) + "]";
       Scenario base = one;
       base.tasks.front().active_dofs = set;
+      int plain = -1;
       for (double f : options.step_factors) {
         Scenario s = base;
         s.soo.step = scenario.soo.step * f;
+        if (f == 1.0) plain = static_cast<int>(jobs.size());
         std::ostringstream l;
         l << "soo step x" << f << joints;
-        jobs.push_back({l.str(), s, "soo", false, {}});
+        jobs.push_back({l.str(), s, "soo", -1, false, {}});
       }
       for (int seed = 1; seed <= options.escape_seeds; ++seed) {
         Scenario s = base;
         s.escape.seed = static_cast<unsigned>(seed);
-        jobs.push_back({"soo-auto seed " + std::to_string(seed) + joints, s, "soo-auto", false, {}});
+        jobs.push_back({"soo-auto seed " + std::to_string(seed) + joints, s, "soo-auto", plain, false, {}});
       }
       if (t.kind == Task::Kind::reach && t.goal.orientation == OrientationKind::none)
         for (int seed = 1; seed <= options.rrt_seeds; ++seed) {
           Scenario s = base;
           s.interventions.clear();
           s.rrt.seed = static_cast<unsigned>(seed);
-          jobs.push_back({"rrtconnect seed " + std::to_string(seed) + joints, s, "rrtconnect", false, {}});
+          jobs.push_back({"rrtconnect seed " + std::to_string(seed) + joints, s, "rrtconnect", -1, false, {}});
         }
     }
     const std::unique_ptr<CollisionModel> world = make_world(one, scene);
-    parallel_for(
-        jobs.size(),
-        [&](size_t j) {
-          Job& job = jobs[j];
-          try {
-            RunOptions ro;
-            ro.planner = job.planner;
-            ro.diagnose = false;  // a strategy's failure is counted, not explained
-            job.result = plan_scenario(job.scenario, *world, ro);
-            job.ran = true;
-          } catch (const InputError&) {
-            // a planner that does not take this task (rrtconnect on a look)
-          }
-        },
-        options.threads);
+    const auto run = [&](Job& job) {
+      try {
+        RunOptions ro;
+        ro.planner = job.planner;
+        ro.diagnose = false;  // a strategy's failure is counted, not explained
+        job.result = plan_scenario(job.scenario, *world, ro);
+        job.ran = true;
+      } catch (const InputError&) {
+        // a planner that does not take this task (rrtconnect on a look)
+      }
+    };
+    // soo-auto is SOO until its first stall, where the escape takes over. Where plain SOO at
+    // the same step on the same joints never stalls, each seed's run would repeat that very
+    // computation (the advisor is asked nothing, the seed is never read), so it takes that
+    // run's result instead of computing it again: the same numbers. The plain runs go first.
+    const auto may_repeat_plain = [&](const Job& job) { return job.plain >= 0; };
+    std::vector<size_t> first, second;
+    for (size_t j = 0; j < jobs.size(); ++j) (may_repeat_plain(jobs[j]) ? second : first).push_back(j);
+    parallel_for(first.size(), [&](size_t k) { run(jobs[first[k]]); }, options.threads);
+    std::vector<size_t> to_run;
+    for (size_t j : second) {
+      Job& job = jobs[j];
+      const Job& plain = jobs[static_cast<size_t>(job.plain)];
+      if (plain.ran && plain.result.stalls.empty()) {
+        job.result = plain.result;
+        job.result.planner = job.planner;
+        for (TaskOutcome& o : job.result.tasks)
+          if (o.planner == plain.planner) o.planner = job.planner;
+        job.ran = true;
+      } else {
+        to_run.push_back(j);
+      }
+    }
+    parallel_for(to_run.size(), [&](size_t k) { run(jobs[to_run[k]]); }, options.threads);
     // Clustering in strategy order, as a serial run would: the same N whatever the threads.
     std::vector<std::vector<Vec3>> representatives;
     for (const Job& job : jobs) {
