@@ -122,20 +122,22 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
     // soo-auto is SOO until its first stall, where the escape takes over. Where plain SOO at
     // the same step on the same joints never stalls, each seed's run would repeat that very
     // computation (the advisor is asked nothing, the seed is never read), so it takes that
-    // run's result instead of computing it again: the same numbers. The plain runs go first.
-    const auto may_repeat_plain = [&](const Job& job) { return job.plain >= 0; };
-    std::vector<size_t> first, second;
-    for (size_t j = 0; j < jobs.size(); ++j) (may_repeat_plain(jobs[j]) ? second : first).push_back(j);
-    parallel_for(first.size(), [&](size_t k) { run(jobs[first[k]]); }, options.threads);
-    std::vector<size_t> to_run;
-    for (size_t j : second) {
+    // run's result instead of computing it again: the same numbers. So the plain runs go
+    // first (SOO's, quick), then every other strategy.
+    std::vector<size_t> plain_jobs, to_run;
+    for (const Job& job : jobs)
+      if (job.plain >= 0 && std::find(plain_jobs.begin(), plain_jobs.end(), job.plain) == plain_jobs.end())
+        plain_jobs.push_back(static_cast<size_t>(job.plain));
+    parallel_for(plain_jobs.size(), [&](size_t k) { run(jobs[plain_jobs[k]]); }, options.threads);
+    for (size_t j = 0; j < jobs.size(); ++j) {
       Job& job = jobs[j];
-      const Job& plain = jobs[static_cast<size_t>(job.plain)];
-      if (plain.ran && plain.result.stalls.empty()) {
-        job.result = plain.result;
+      if (std::find(plain_jobs.begin(), plain_jobs.end(), j) != plain_jobs.end()) continue;
+      const Job* plain = job.plain >= 0 ? &jobs[static_cast<size_t>(job.plain)] : nullptr;
+      if (plain && plain->ran && plain->result.stalls.empty()) {
+        job.result = plain->result;
         job.result.planner = job.planner;
         for (TaskOutcome& o : job.result.tasks)
-          if (o.planner == plain.planner) o.planner = job.planner;
+          if (o.planner == plain->planner) o.planner = job.planner;
         job.ran = true;
       } else {
         to_run.push_back(j);
