@@ -97,7 +97,16 @@ manikin_layer(manikin_body body PUBLIC manikin_kinematics)
 # Motion capture: files (C3D, TRC, BVH) read by hand, no packaged library (mocap.hpp); the
 # retargeting onto a member (retarget.hpp); the live stream over UDP (Boost.Asio, header-only).
 manikin_layer(manikin_mocap mocap PUBLIC manikin_body PRIVATE Boost::headers nlohmann_json::nlohmann_json)
-manikin_layer(manikin_scene scene PRIVATE assimp::assimp)
+manikin_layer(manikin_scene scene)
+# Assimp only in the mesh reader's module (src/scene/assimp/reader.cpp), which load_mesh_file
+# loads on the first mesh file (src/scene/mesh_reader.hpp says why): found beside the program or
+# library that reads (bin/, the Python package), or here.
+add_library(manikin_mesh_reader MODULE ${CMAKE_SOURCE_DIR}/src/scene/assimp/reader.cpp)
+set_target_properties(manikin_mesh_reader PROPERTIES OUTPUT_NAME manikin-mesh-reader PREFIX "" SUFFIX ".so"
+                                                     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(manikin_mesh_reader PRIVATE ${MANIKIN_WARNINGS})
+target_link_libraries(manikin_mesh_reader PRIVATE assimp::assimp)
+add_dependencies(manikin_scene manikin_mesh_reader)
 # Open CASCADE only in the CAD reader's own executable (src/scene/occt/cad_reader.cpp), which
 # load_cad_file starts for each STEP or IGES file: found beside the program or library that
 # reads (bin/, the Python package), or here.
@@ -107,7 +116,7 @@ set_target_properties(manikin_cad_reader PROPERTIES OUTPUT_NAME manikin-cad-read
 target_compile_options(manikin_cad_reader PRIVATE ${MANIKIN_WARNINGS})
 target_link_libraries(manikin_cad_reader PRIVATE manikin_scene ${MANIKIN_OCCT_LIBS})
 target_include_directories(manikin_cad_reader SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
-target_compile_definitions(manikin_scene PRIVATE MANIKIN_CAD_READER_DIR="${CMAKE_BINARY_DIR}/bin")
+target_compile_definitions(manikin_scene PRIVATE MANIKIN_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 manikin_layer(manikin_collision collision PUBLIC manikin_body manikin_scene PRIVATE fcl)
 manikin_layer(manikin_plan plan PUBLIC manikin_collision manikin_mocap PRIVATE ${OMPL_LIBRARIES} Boost::filesystem Boost::system)
 target_include_directories(manikin_plan SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

@@ -41,7 +41,10 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_link_libraries(fuzz_study PRIVATE manikin)
   # Mesh files through the size guards and Assimp (the first byte picks the format):
   #   build-asan/fuzz/fuzz_mesh -max_len=65536 -timeout=10 CORPUS fuzz/corpus/mesh
-  add_executable(fuzz_mesh fuzz_mesh.cpp ${CMAKE_SOURCE_DIR}/src/scene/mesh_file.cpp ${CMAKE_SOURCE_DIR}/src/scene/mesh_guard.cpp)
+  # The Assimp reader (src/scene/assimp/reader.cpp, elsewhere the module manikin-mesh-reader.so)
+  # is compiled in too, so that its checks are instrumented; load_mesh_file calls it directly.
+  add_executable(fuzz_mesh fuzz_mesh.cpp ${CMAKE_SOURCE_DIR}/src/scene/mesh_file.cpp ${CMAKE_SOURCE_DIR}/src/scene/mesh_guard.cpp
+                 ${CMAKE_SOURCE_DIR}/src/scene/assimp/reader.cpp)
   target_compile_options(fuzz_mesh PRIVATE -fsanitize=fuzzer,address,undefined -g -O1 ${MANIKIN_WARNINGS})
   target_link_options(fuzz_mesh PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_mesh PRIVATE manikin assimp::assimp)

@@ -32,10 +32,12 @@ target_compile_options(_manikin PRIVATE ${MANIKIN_WARNINGS} -Wno-maybe-uninitial
 target_link_libraries(_manikin PRIVATE manikin)
 target_compile_definitions(_manikin PRIVATE MANIKIN_VERSION="${PROJECT_VERSION}")
 set_target_properties(_manikin PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MANIKIN_PY_OUT})
-# The CAD reader's executable beside the module (load_cad_file looks there), and in the wheel.
-add_dependencies(_manikin manikin_cad_reader)
+# The CAD reader's executable and the mesh reader's module beside the module (load_cad_file and
+# load_mesh_file look there), and in the wheel.
+add_dependencies(_manikin manikin_cad_reader manikin_mesh_reader)
 add_custom_command(TARGET _manikin POST_BUILD
-                   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:manikin_cad_reader> ${MANIKIN_PY_OUT}/manikin-cad-reader)
+                   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:manikin_cad_reader> ${MANIKIN_PY_OUT}/manikin-cad-reader
+                   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:manikin_mesh_reader> ${MANIKIN_PY_OUT}/manikin-mesh-reader.so)
 
 # The package's pure-Python files beside the module (copied again whenever one changes).
 file(GLOB MANIKIN_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/manikin/*.py

@@ -135,6 +135,10 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     if os.path.exists(reader):
         files.append((f"{NAME}/manikin-cad-reader", open(reader, "rb").read()))
         executables.add(f"{NAME}/manikin-cad-reader")
+    # The mesh reader's module (Assimp, loaded on the first mesh file).
+    mesh_reader = os.path.join(os.path.dirname(module), "manikin-mesh-reader.so")
+    if os.path.exists(mesh_reader):
+        files.append((f"{NAME}/manikin-mesh-reader.so", open(mesh_reader, "rb").read()))
     info = f"{NAME}-{version}.dist-info"
     files.append((f"{info}/METADATA", _metadata(version).encode()))
     wheel_text = f"Wheel-Version: 1.0\nGenerator: manikin build_backend\nRoot-Is-Purelib: false\nTag: {tag}\n"

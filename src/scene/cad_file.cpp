@@ -8,6 +8,7 @@
 #include "manikin/text.hpp"
 
 #include "cad_wire.hpp"
+#include "helper_file.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -238,30 +239,7 @@ void check_before_occt(const std::string& path, const CadFileOptions& options) {
 // Where the reader is: $MANIKIN_CAD_READER; else beside the program or shared library holding
 // this code (the CLI and the tests in build/bin, the Python module in its package); else the
 // build's own bin folder.
-std::string find_cad_reader() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv("MANIKIN_CAD_READER"); env && *env) return env;
-  std::vector<fs::path> folders;
-  Dl_info info{};
-  if (::dladdr(reinterpret_cast<void*>(&find_cad_reader), &info) != 0 && info.dli_fname && *info.dli_fname) {
-    std::error_code ec;
-    const fs::path image = fs::canonical(info.dli_fname, ec);
-    if (!ec) folders.push_back(image.parent_path());
-  }
-  {
-    std::error_code ec;
-    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-    if (!ec) folders.push_back(self.parent_path());
-  }
-#ifdef MANIKIN_CAD_READER_DIR
-  folders.emplace_back(MANIKIN_CAD_READER_DIR);
-#endif
-  for (const fs::path& f : folders) {
-    const fs::path p = f / "manikin-cad-reader";
-    if (::access(p.c_str(), X_OK) == 0) return p.string();
-  }
-  return "";
-}
+std::string find_cad_reader() { return find_helper_file("manikin-cad-reader", "MANIKIN_CAD_READER", true); }
 
 const std::string& cad_reader() {
   static const std::string path = find_cad_reader();

@@ -1,20 +1,47 @@
 #include "manikin/mesh_file.hpp"
 #include "manikin/input_file.hpp"
 
+#include "helper_file.hpp"
 #include "mesh_guard.hpp"
-
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include "mesh_reader.hpp"
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+
+#include <dlfcn.h>
 
 namespace manikin {
 
 namespace {
 constexpr double kMaxMeshExtent = 1000.0;  // m from the file's origin, after scaling
+
+// Assimp's reader: linked into this program (the mesh fuzzer), else the module, loaded once
+// (mesh_reader.hpp). `path` is the mesh file that asked, for the error when there is no reader.
+mesh_reader::ReadFunction mesh_reader_function(const std::string& path) {
+  if (&manikin_read_mesh_v1 != nullptr) return &manikin_read_mesh_v1;
+  static std::once_flag once;
+  static mesh_reader::ReadFunction read = nullptr;
+  static std::string why;
+  std::call_once(once, [] {
+    const std::string module = find_helper_file(mesh_reader::kModule, "MANIKIN_MESH_READER", false);
+    if (module.empty()) {
+      why = std::string("the mesh reader '") + mesh_reader::kModule +
+            "' is not beside this program (set MANIKIN_MESH_READER to its path)";
+      return;
+    }
+    void* handle = ::dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);  // kept for the process's life
+    if (!handle) {
+      why = "cannot load the mesh reader " + module + ": " + ::dlerror();
+      return;
+    }
+    read = reinterpret_cast<mesh_reader::ReadFunction>(::dlsym(handle, mesh_reader::kFunction));
+    if (!read) why = module + " has no " + mesh_reader::kFunction;
+  });
+  if (!read) throw InputError(path, 0, 0, "cannot read mesh files here: " + why);
+  return read;
+}
 }  // namespace
 
 Obstacle load_mesh_file(const std::string& path, const std::string& name, const MeshFileOptions& options) {
@@ -25,72 +52,28 @@ Obstacle load_mesh_file(const std::string& path, const std::string& name, const 
   // What Assimp would allocate or loop over without bound, checked first (mesh_guard.cpp).
   check_mesh_counts(path, size);
 
-  Assimp::Importer importer;
-  // Points and lines are dropped: only surfaces collide.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  // Read first, post-process after checking the polygons: Assimp triangulates a polygon of n
-  // corners in O(n^2), so one face of 200 000 indices would take a minute.
-  const aiScene* scene = importer.ReadFile(path, 0);
-  const auto failed = [&] {
-    std::string why = importer.GetErrorString();
-    if (why.empty()) why = "not a mesh format that Assimp reads";
-    return InputError(path, 0, 0, "cannot load the mesh: " + why);
-  };
-  if (!scene) throw failed();
-  // The faces as read, before any post-processing trusts them: Assimp's triangulation asserts
-  // (and Debian's build aborts) when a mesh's primitive types disagree with its faces, which
-  // its PLY reader lets through on a malformed header (a fuzzer found it); an index past the
-  // vertices would be read out of bounds. The importer owns the scene and lets it be changed
-  // (its post-processing steps do the same): the types are set from the faces themselves.
-  const std::uintmax_t max_corners = input_limit("POLYGON_VERTICES", kMaxPolygonVertices);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    aiMesh* mesh = const_cast<aiMesh*>(scene->mMeshes[m]);
-    const std::string where = "mesh '" + std::string(mesh->mName.C_Str()) + "'";
-    unsigned types = 0;
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices > max_corners)
-        throw InputError(path, 0, 0, "face " + std::to_string(f + 1) + " of " + where + " has " +
-                                         std::to_string(face.mNumIndices) + " corners, more than the limit of " +
-                                         std::to_string(max_corners) + " (set MANIKIN_LIMIT_POLYGON_VERTICES to allow more)");
-      if (face.mNumIndices == 0) throw InputError(path, 0, 0, "face " + std::to_string(f + 1) + " of " + where + " has no corners");
-      for (unsigned k = 0; k < face.mNumIndices; ++k)
-        if (face.mIndices[k] >= mesh->mNumVertices)
-          throw InputError(path, 0, 0, "face " + std::to_string(f + 1) + " of " + where + " names vertex " +
-                                           std::to_string(face.mIndices[k]) + " of " + std::to_string(mesh->mNumVertices));
-      types |= face.mNumIndices == 1   ? aiPrimitiveType_POINT
-               : face.mNumIndices == 2 ? aiPrimitiveType_LINE
-               : face.mNumIndices == 3 ? aiPrimitiveType_TRIANGLE
-                                       : aiPrimitiveType_POLYGON;
-    }
-    mesh->mPrimitiveTypes = types;
-  }
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                       aiProcess_PreTransformVertices | aiProcess_SortByPType |
-                                       aiProcess_FindDegenerates | aiProcess_DropNormals);
-  if (!scene) throw failed();
+  mesh_reader::Request request;
+  request.path = path;
+  request.max_corners = input_limit("POLYGON_VERTICES", kMaxPolygonVertices);
+  mesh_reader::Result read;
+  mesh_reader_function(path)(request, read);
+  if (!read.error.empty()) throw InputError(path, 0, 0, read.error);
   std::vector<Vec3> vertices;
   std::vector<std::array<int, 3>> triangles;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
+  for (const mesh_reader::Mesh& mesh : read.meshes) {
     const int base = static_cast<int>(vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D& p = mesh->mVertices[v];
-      const Vec3 x = options.scale * Vec3(p.x, p.y, p.z);
-      if (!x.allFinite()) throw InputError(path, 0, 0, "mesh '" + std::string(mesh->mName.C_Str()) + "' has a non-finite vertex");
+    for (const std::array<double, 3>& p : mesh.vertices) {
+      const Vec3 x = options.scale * Vec3(p[0], p[1], p[2]);
+      if (!x.allFinite()) throw InputError(path, 0, 0, "mesh '" + mesh.name + "' has a non-finite vertex");
       if (x.cwiseAbs().maxCoeff() > kMaxMeshExtent)
-        throw InputError(path, 0, 0, "mesh '" + std::string(mesh->mName.C_Str()) + "' has a vertex " +
+        throw InputError(path, 0, 0, "mesh '" + mesh.name + "' has a vertex " +
                                          std::to_string(x.cwiseAbs().maxCoeff()) + " m from its origin after scaling, beyond " +
                                          std::to_string(static_cast<int>(kMaxMeshExtent)) +
                                          " m (is the unit or the scale right?)");
       vertices.push_back(x);
     }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines, if any survived
-      triangles.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
-                           base + static_cast<int>(face.mIndices[2])});
-    }
+    for (const std::array<unsigned, 3>& t : mesh.triangles)
+      triangles.push_back({base + static_cast<int>(t[0]), base + static_cast<int>(t[1]), base + static_cast<int>(t[2])});
   }
   if (triangles.empty()) throw InputError(path, 0, 0, "the file holds no triangles");
   const std::uintmax_t max_triangles = input_limit("MESH_TRIANGLES", kMaxMeshTriangles);
