@@ -305,6 +305,10 @@ TEST_F(Hardening, TheFuzzersFindingsStayFixed) {
   expect_rejected("open.yaml", "mesh file 'open.ply': the PLY header: unexpected line 'end'");
   write("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\npropeend_headery\nend_header\n0\n0\n0\n");
   expect_rejected("open.yaml", "the PLY header: unexpected line 'propeend_headery'");
+  // Vertical tabs before end_header: Assimp's reader never found the header's end (a fuzzer).
+  write("open.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar int vertex_indices\n\v\v\vend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  expect_rejected("open.yaml", "mesh file 'open.ply': the PLY header: a control character (0x0b) in the line");
   // A malformed PLY header made Assimp's reader mark triangles as polygons, and its
   // triangulation aborted the program (Debian builds Assimp with its assertions on).
   std::string ply =

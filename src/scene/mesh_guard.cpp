@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -76,6 +77,15 @@ void check_ply(const std::string& path, std::uintmax_t size) {
     ++line_no;
     end += line.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // Assimp's reader separates a header's words by spaces and tabs only, and ends its lines at
+    // a form feed too; a vertical tab before end_header made it read for ever (a fuzzer found
+    // it), where the words below (operator>>, any isspace) would see the line.
+    for (const char c : line)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02x", static_cast<unsigned char>(c));
+        fail(std::string("a control character (") + code + ") in the line; spaces and tabs separate its words");
+      }
     std::istringstream words(line);
     std::string w, x, y, z, extra;
     words >> w;
