@@ -278,7 +278,7 @@ void subtract_hand_load(const PhysicsModel::Impl& M, PhysicsData::Impl& D, mjDat
 // the composite inertias and the mass matrix's factor (mj_crb, mj_factorM), the bias forces
 // (mj_rne without the acceleration) and the cameras and lights. The rest is mj_inverseSkip's
 // own sequence of calls, so qfrc_inverse (and every quantity a load's force reads: the frames,
-// the centres of mass, the velocities) is the same, bit for bit. About a third of the time.
+// the centres of mass, the velocities) is the same, bit for bit, in about three quarters of the time.
 void inverse_without_mass_matrix(const mjModel* m, mjData* d) {
   if (m->ntendon > 0) {  // make_mjcf writes none; their velocities would need MuJoCo's sparse product
     mj_inverse(m, d);
