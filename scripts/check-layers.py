@@ -16,7 +16,7 @@ LAYERS = {
     "core": (0, ["core.hpp", "text.hpp", "stop.hpp", "input_file.hpp"], None),
     "kinematics": (1, ["kinematics.hpp", "comfort.hpp"], "kinematics"),
     "body": (2, ["robot.hpp", "anthropometry.hpp", "manikin.hpp"], "body"),
-    "scene": (2, ["scene.hpp", "mesh_file.hpp", "cad_file.hpp"], "scene"),
+    "scene": (2, ["scene.hpp", "mesh_file.hpp", "cad_file.hpp", "helper_file.hpp"], "scene"),
     "collision": (3, ["collision.hpp"], "collision"),
     "mocap": (3, ["mocap.hpp", "retarget.hpp", "mocap_stream.hpp"], "mocap"),
     "plan": (4, ["goal.hpp", "plan.hpp", "path.hpp", "advisor.hpp", "verdict.hpp"], "plan"),

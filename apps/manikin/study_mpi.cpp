@@ -15,16 +15,15 @@
 
 #include "mpi_transport.hpp"
 
+#include "manikin/helper_file.hpp"
 #include "manikin/study.hpp"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -44,21 +43,7 @@ bool mpi_launched() {
 namespace {
 
 // manikin-mpi.so beside this program (or in the build's bin folder); "" when it is not there.
-std::string find_mpi_module() {
-  namespace fs = std::filesystem;
-  std::vector<fs::path> folders;
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) folders.push_back(self.parent_path());
-#ifdef MANIKIN_MPI_MODULE_DIR
-  folders.emplace_back(MANIKIN_MPI_MODULE_DIR);
-#endif
-  for (const fs::path& f : folders) {
-    const fs::path p = f / kMpiModuleName;
-    if (::access(p.c_str(), R_OK) == 0) return p.string();
-  }
-  return "";
-}
+std::string find_mpi_module() { return find_helper_file(kMpiModuleName, "MANIKIN_MPI_MODULE", false); }
 
 // Joins the MPI job through the module. RTLD_GLOBAL: Open MPI's own components, which it
 // loads in MPI_Init, take their symbols from libmpi and libopen-pal.

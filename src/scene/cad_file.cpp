@@ -8,7 +8,7 @@
 #include "manikin/text.hpp"
 
 #include "cad_wire.hpp"
-#include "helper_file.hpp"
+#include "manikin/helper_file.hpp"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "helper_file.hpp"
+#include "manikin/helper_file.hpp"
 
 #include <cstdlib>
 #include <filesystem>

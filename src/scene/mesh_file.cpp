@@ -1,7 +1,7 @@
 #include "manikin/mesh_file.hpp"
 #include "manikin/input_file.hpp"
 
-#include "helper_file.hpp"
+#include "manikin/helper_file.hpp"
 #include "mesh_guard.hpp"
 #include "mesh_reader.hpp"
 

@@ -1,5 +1,6 @@
-// Where the scene layer finds the files it runs or loads beside the code that calls it: the CAD
-// reader's executable (cad_file.cpp) and the mesh reader's module (mesh_file.cpp).
+// Where manikin finds the files it runs or loads beside the code that calls it: the CAD reader's
+// executable (cad_file.cpp), the mesh reader's module (mesh_file.cpp) and the CLI's MPI module
+// (apps/manikin/study_mpi.cpp).
 #pragma once
 
 #include <string>
