@@ -406,6 +406,11 @@ std::string format_cm(double m) {
   return buf;
 }
 
+// Whether the goal is reached at posture q (orientation included).
+bool reached_at(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
+  return goal_error(problem, end_effector_frame(problem, kin, q)).reached;
+}
+
 double distance_to_target(const PlanProblem& problem, KinematicData& kin, const VecX& q) {
   const KinematicModel& model = problem.world->kinematics();
   forward_kinematics(model, kin, q);
@@ -469,7 +474,7 @@ VecX comfort_refined(const PlanProblem& problem, KinematicData& kin, int frame, 
     const IkResult r = solve_ik(model, kin, frame, problem.goal.target, trial, ik, rotation, &dofs);
     const double d_new = r.converged ? discomfort(model, comfort, r.q) : std::numeric_limits<double>::infinity();
     if (r.converged && model.within_limits(r.q) && d_new < d_here &&
-        (!axis || goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)) {
+        (!axis || reached_at(problem, kin, r.q))) {
       q = r.q;
       d_here = d_new;
       if (trail) trail->push_back(q);
@@ -501,6 +506,38 @@ IkOptions goal_ik_options(const PlanProblem& problem, int max_iterations, const 
 }
 }  // namespace
 
+namespace {
+// The joints of q within half a degree of their comfortable angle put exactly there (the trunk
+// upright, not 0.4 deg bent: RULA's published reading counts any side bend or twist), the other
+// joints of `dofs` taking up the difference by IK; nothing when none is that near, when the goal
+// is then not reached, or when the posture would be more than 1 % less comfortable (the
+// refinement's own optimum is a hair off those angles).
+std::optional<VecX> snapped_to_neutral(const PlanProblem& problem, KinematicData& kin, int frame, const VecX& q,
+                                       const std::vector<int>& dofs, const IkOptions& ik, const Mat3* rotation) {
+  constexpr double kSnap = 0.5 * pi / 180.0;
+  const KinematicModel& model = problem.world->kinematics();
+  const ComfortModel& c = problem.comfort;
+  VecX snapped = q;
+  std::vector<int> free_dofs;
+  bool any = false;
+  for (int d : dofs) {
+    if (snapped[d] == c.neutral[d]) continue;
+    if (std::abs(snapped[d] - c.neutral[d]) < kSnap) {
+      snapped[d] = c.neutral[d];
+      any = true;
+    } else {
+      free_dofs.push_back(d);
+    }
+  }
+  if (!any || free_dofs.empty()) return std::nullopt;
+  const IkResult r = solve_ik(model, kin, frame, problem.goal.target, snapped, ik, rotation, &free_dofs);
+  if (!r.converged || !model.within_limits(r.q) || !reached_at(problem, kin, r.q) ||
+      discomfort(model, c, r.q) > 1.01 * discomfort(model, c, q))
+    return std::nullopt;
+  return r.q;
+}
+}  // namespace
+
 std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<VecX>& path,
                                  const std::vector<int>& dofs_in, int max_steps) {
   const KinematicModel& model = problem.world->kinematics();
@@ -508,7 +545,7 @@ std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<V
   if (path.empty() || problem.comfort.empty() || problem.goal.kind != GoalKind::reach) return out;
   KinematicData kin(model);
   const VecX& from = path.back();
-  if (!goal_error(problem, end_effector_frame(problem, kin, from)).reached) return out;
+  if (!reached_at(problem, kin, from)) return out;
   const std::vector<int> dofs = active_joints(dofs_in, model.num_dof());
   const Mat3* rotation = nullptr;
   const IkOptions ik = goal_ik_options(problem, 100, rotation);
@@ -516,39 +553,14 @@ std::vector<VecX> settle_at_goal(const PlanProblem& problem, const std::vector<V
   const int frame = goal_frame(problem);
   comfort_refined(problem, kin, frame, from, dofs, ik, rotation, max_steps, &trail);
   if (trail.empty()) return out;
-  // The joints the refinement brought within half a degree of their comfortable angle end
-  // exactly there (the trunk upright, not 0.4 deg bent: RULA's published reading counts any
-  // side bend or twist), the others taking up the difference by IK, when the goal stays reached
-  // and the posture is at most 1 % less comfortable (the refinement's own optimum is a hair off
-  // those angles).
-  {
-    constexpr double kSnap = 0.5 * pi / 180.0;
-    const ComfortModel& c = problem.comfort;
-    VecX snapped = trail.back();
-    std::vector<int> free_dofs;
-    bool any = false;
-    for (int d : dofs) {
-      const bool near = std::abs(snapped[d] - c.neutral[d]) < kSnap && snapped[d] != c.neutral[d];
-      if (near) {
-        snapped[d] = c.neutral[d];
-        any = true;
-      } else if (snapped[d] != c.neutral[d]) {
-        free_dofs.push_back(d);
-      }
-    }
-    if (any && !free_dofs.empty()) {
-      const IkResult r = solve_ik(model, kin, frame, problem.goal.target, snapped, ik, rotation, &free_dofs);
-      if (r.converged && model.within_limits(r.q) && goal_error(problem, end_effector_frame(problem, kin, r.q)).reached &&
-          discomfort(model, c, r.q) <= 1.01 * discomfort(model, c, trail.back()))
-        trail.push_back(r.q);
-    }
-  }
+  if (const std::optional<VecX> snapped = snapped_to_neutral(problem, kin, frame, trail.back(), dofs, ik, rotation))
+    trail.push_back(*snapped);
   CollisionData data(*problem.world);
   // A move is kept when it is free and the goal stays reached along it (20 samples: the end
   // effector drifts from the target by a smooth curve between two postures on it).
   const auto holds = [&](const VecX& a, const VecX& b) {
     for (int k = 1; k <= 20; ++k)
-      if (!goal_error(problem, end_effector_frame(problem, kin, a + (b - a) * (k / 20.0))).reached) return false;
+      if (!reached_at(problem, kin, a + (b - a) * (k / 20.0))) return false;
     return motion_is_free(*problem.world, data, a, b);
   };
   // Few moves: from where the settle is, the farthest refinement step that one move reaches
@@ -661,7 +673,7 @@ std::vector<VecX> sample_goal_postures(const PlanProblem& problem, int count, un
       const VecX refined = comfort_refined(problem, kin, frame, r.q, dofs, ik, rotation, 24);
       if (!near_any(out, refined, kDuplicateTolerance) && !in_collision(world, cd, refined)) r.q = refined;
     }
-    if (problem.goal.orientation != OrientationKind::none && !goal_error(problem, end_effector_frame(problem, kin, r.q)).reached)
+    if (problem.goal.orientation != OrientationKind::none && !reached_at(problem, kin, r.q))
       continue;
     // solve_ik clamps every joint into its limits first: a start outside them would move one.
     if (subset && !inactive_unchanged(r.q, problem.start, dofs)) continue;
