@@ -6,7 +6,6 @@
 #include "mesh_reader.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <mutex>
 
