@@ -124,14 +124,16 @@ AccessibilityResult evaluate_accessibility(const Scenario& scenario, size_t task
     // computation (the advisor is asked nothing, the seed is never read), so it takes that
     // run's result instead of computing it again: the same numbers. So the plain runs go
     // first (SOO's, quick), then every other strategy.
-    std::vector<size_t> plain_jobs, to_run;
+    std::vector<char> is_plain(jobs.size(), 0);
     for (const Job& job : jobs)
-      if (job.plain >= 0 && std::find(plain_jobs.begin(), plain_jobs.end(), job.plain) == plain_jobs.end())
-        plain_jobs.push_back(static_cast<size_t>(job.plain));
-    parallel_for(plain_jobs.size(), [&](size_t k) { run(jobs[plain_jobs[k]]); }, options.threads);
+      if (job.plain >= 0) is_plain[static_cast<size_t>(job.plain)] = 1;
+    std::vector<size_t> first, to_run;
+    for (size_t j = 0; j < jobs.size(); ++j)
+      if (is_plain[j]) first.push_back(j);
+    parallel_for(first.size(), [&](size_t k) { run(jobs[first[k]]); }, options.threads);
     for (size_t j = 0; j < jobs.size(); ++j) {
       Job& job = jobs[j];
-      if (std::find(plain_jobs.begin(), plain_jobs.end(), j) != plain_jobs.end()) continue;
+      if (is_plain[j]) continue;
       const Job* plain = job.plain >= 0 ? &jobs[static_cast<size_t>(job.plain)] : nullptr;
       if (plain && plain->ran && plain->result.stalls.empty()) {
         job.result = plain->result;
